@@ -1,0 +1,147 @@
+//! The headless GPU context: instance, adapter choice (lavapipe by default), device and queue.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// Which Vulkan adapter to grade on.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdapterChoice {
+    /// Mesa's lavapipe (llvmpipe), the CPU Vulkan driver the references are made on.
+    Lavapipe,
+    /// The first adapter whose name contains this text, case-insensitively ("nvidia", "h100").
+    Named(String),
+}
+
+impl AdapterChoice {
+    /// Parses the `--adapter` / `KATA_ADAPTER` value: `lavapipe` (the default) or a name fragment.
+    pub fn parse(text: &str) -> AdapterChoice {
+        match text.trim() {
+            "" | "lavapipe" | "llvmpipe" => AdapterChoice::Lavapipe,
+            other => AdapterChoice::Named(other.to_string()),
+        }
+    }
+
+    fn accepts(&self, info: &wgpu::AdapterInfo) -> bool {
+        match self {
+            AdapterChoice::Lavapipe => info.name.to_lowercase().contains("llvmpipe"),
+            AdapterChoice::Named(part) => info.name.to_lowercase().contains(&part.to_lowercase()),
+        }
+    }
+}
+
+impl fmt::Display for AdapterChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AdapterChoice::Lavapipe => write!(f, "lavapipe"),
+            AdapterChoice::Named(part) => write!(f, "an adapter named like '{part}'"),
+        }
+    }
+}
+
+/// Why no GPU context could be made. These are the harness's (or the machine's) problems, never
+/// the student's.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum GpuError {
+    /// Vulkan found no adapter at all: no driver installed.
+    NoVulkan,
+    /// Adapters exist, but none matches the choice.
+    NotFound {
+        /// What was asked for.
+        wanted: String,
+        /// The names of the adapters that do exist.
+        available: Vec<String>,
+    },
+    /// The adapter refused to open a device.
+    Device(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoVulkan => write!(
+                f,
+                "no Vulkan adapter found. The grader renders on Mesa's lavapipe: install it with \
+                 `sudo apt-get install -y mesa-vulkan-drivers` (Debian/Ubuntu) and run again"
+            ),
+            GpuError::NotFound { wanted, available } => write!(
+                f,
+                "no Vulkan adapter matches {wanted}; found: {}. Install lavapipe with \
+                 `sudo apt-get install -y mesa-vulkan-drivers`, or choose one of these with \
+                 --adapter NAME (or KATA_ADAPTER=NAME)",
+                available.join(", ")
+            ),
+            GpuError::Device(why) => write!(f, "the adapter would not open a device: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+/// Finds the adapter the choice names, Vulkan only (the grader's verdicts are validated there).
+pub fn select_adapter(
+    instance: &wgpu::Instance,
+    choice: &AdapterChoice,
+) -> Result<wgpu::Adapter, GpuError> {
+    let adapters = instance.enumerate_adapters(wgpu::Backends::VULKAN);
+    if adapters.is_empty() {
+        return Err(GpuError::NoVulkan);
+    }
+    let available: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+    adapters
+        .into_iter()
+        .find(|a| choice.accepts(&a.get_info()))
+        .ok_or(GpuError::NotFound {
+            wanted: choice.to_string(),
+            available,
+        })
+}
+
+/// A Vulkan instance restricted to the backend the grader supports.
+pub fn vulkan_instance() -> wgpu::Instance {
+    wgpu::Instance::new(&wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN,
+        ..Default::default()
+    })
+}
+
+/// The GPU a student's code renders with: what the course keeps in `GpuState`, minus the surface.
+pub struct Gpu {
+    /// The adapter chosen for grading (lavapipe unless asked otherwise).
+    pub adapter: wgpu::Adapter,
+    /// The logical device: create shaders, pipelines and buffers with it.
+    pub device: wgpu::Device,
+    /// The queue: submit command buffers and write buffers with it.
+    pub queue: wgpu::Queue,
+    shader_dir: PathBuf,
+}
+
+impl Gpu {
+    /// Opens the chosen adapter with the default device descriptor, as the course does.
+    /// `shader_dir` is where [`Gpu::wgsl`] reads shaders from.
+    pub fn new(choice: &AdapterChoice, shader_dir: PathBuf) -> Result<Gpu, GpuError> {
+        let instance = vulkan_instance();
+        let adapter = select_adapter(&instance, choice)?;
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor::default(), None))
+                .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(Gpu {
+            adapter,
+            device,
+            queue,
+            shader_dir,
+        })
+    }
+
+    /// The WGSL source of one of the exercise's shader files, read at run time so that a
+    /// WGSL-only edit needs no Rust rebuild. Use it where the course writes
+    /// `include_str!("shader.wgsl")`.
+    ///
+    /// Panics with a message naming the file if it cannot be read; the grader checks the files
+    /// exist before it runs anything, so this only fires when run by hand.
+    pub fn wgsl(&self, file: &str) -> String {
+        let path = self.shader_dir.join(file);
+        std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read shader {}: {e}", path.display()))
+    }
+}

@@ -1,0 +1,153 @@
+//! The runner protocol: what the harness asks a submission's process to render, and what that
+//! process reports back. Both sides link this file, so they cannot disagree on the shape.
+//!
+//! The harness writes a [`Request`] as JSON and passes its path in `KATA_REQUEST`. The child
+//! renders each scene, writes the raw pixels of scene `N` to `output_dir/N.rgba` (tightly packed
+//! RGBA8, top row first) and rewrites `output_dir/response.json` ([`Response`]) after every
+//! scene, so a child killed half-way still leaves the scenes it finished. The child never scores
+//! anything: the harness reads the raw outputs, validates them and grades.
+
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Bumped whenever [`Request`] or [`Response`] changes shape.
+pub const PROTOCOL_VERSION: u32 = 1;
+
+/// The environment variable that carries the request file's path to the child.
+pub const REQUEST_ENV: &str = "KATA_REQUEST";
+
+/// The name of the response file inside the output directory.
+pub const RESPONSE_FILE: &str = "response.json";
+
+/// The pixel formats an exercise's target can have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TargetFormat {
+    /// Bytes are stored as written: a clear colour of 0.392 becomes byte 100.
+    Rgba8Unorm,
+    /// Shader outputs are linear and stored sRGB-encoded, like most window surfaces.
+    Rgba8UnormSrgb,
+}
+
+impl TargetFormat {
+    /// The wgpu format.
+    pub fn to_wgpu(self) -> wgpu::TextureFormat {
+        match self {
+            TargetFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
+            TargetFormat::Rgba8UnormSrgb => wgpu::TextureFormat::Rgba8UnormSrgb,
+        }
+    }
+}
+
+/// The per-frame values a scene supplies to `Exercise::render`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Seconds since the animation started: what the course computes with `Instant::elapsed`.
+    pub time: f32,
+}
+
+/// One scene to render.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneRequest {
+    /// The scene's name; also the stem of its output file.
+    pub name: String,
+    /// Target width in pixels (a multiple of 64 keeps readback rows aligned).
+    pub width: u32,
+    /// Target height in pixels.
+    pub height: u32,
+    /// Target format.
+    pub format: TargetFormat,
+    /// What `render` receives.
+    pub frame: Frame,
+}
+
+/// What the harness asks the child to do.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Request {
+    /// [`PROTOCOL_VERSION`] of the harness that wrote it.
+    pub protocol: u32,
+    /// The exercise id ("ex2").
+    pub exercise: String,
+    /// The adapter to render on.
+    pub adapter: crate::AdapterChoice,
+    /// Where `Gpu::wgsl` reads shader files from.
+    pub shader_dir: PathBuf,
+    /// Where outputs and the response go.
+    pub output_dir: PathBuf,
+    /// The scenes, rendered in order.
+    pub scenes: Vec<SceneRequest>,
+}
+
+/// The adapter a run used, as recorded in every report.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct AdapterReport {
+    /// e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+    pub name: String,
+    /// e.g. "llvmpipe".
+    pub driver: String,
+    /// e.g. "Mesa 22.3.6 (LLVM 15.0.6)".
+    pub driver_info: String,
+    /// e.g. "Vulkan".
+    pub backend: String,
+    /// e.g. "Cpu" or "DiscreteGpu".
+    pub device_type: String,
+}
+
+impl AdapterReport {
+    /// Describes a wgpu adapter.
+    pub fn from_info(info: &wgpu::AdapterInfo) -> AdapterReport {
+        AdapterReport {
+            name: info.name.clone(),
+            driver: info.driver.clone(),
+            driver_info: info.driver_info.clone(),
+            backend: format!("{:?}", info.backend),
+            device_type: format!("{:?}", info.device_type),
+        }
+    }
+}
+
+/// How one scene went in the child.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum SceneOutcome {
+    /// The scene rendered and its pixels are in `file`. `gpu_errors` may still be non-empty:
+    /// wgpu validation errors do not stop a frame, they make its objects invalid.
+    Rendered {
+        /// The pixel file, relative to the output directory.
+        file: String,
+        /// wgpu validation errors raised while building or rendering this scene.
+        gpu_errors: Vec<String>,
+    },
+    /// The student's `new` or `render` panicked.
+    Panicked {
+        /// The panic message.
+        message: String,
+        /// `file:line:column` of the panic, when known.
+        location: Option<String>,
+        /// wgpu validation errors raised before the panic.
+        gpu_errors: Vec<String>,
+    },
+}
+
+/// One scene's entry in the response.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SceneResponse {
+    /// The scene's name, as requested.
+    pub name: String,
+    /// What happened.
+    #[serde(flatten)]
+    pub outcome: SceneOutcome,
+}
+
+/// What the child reports back. A scene missing from `scenes` never finished.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Response {
+    /// [`PROTOCOL_VERSION`] of the framework the submission was built with.
+    pub protocol: u32,
+    /// The adapter it rendered on, or `None` if none could be opened.
+    pub adapter: Option<AdapterReport>,
+    /// Why no GPU could be opened, when `adapter` is `None`.
+    pub gpu_error: Option<String>,
+    /// The scenes that finished, in order.
+    pub scenes: Vec<SceneResponse>,
+}

@@ -1,0 +1,156 @@
+//! The child side of the runner protocol: read the request, render each scene, write raw outputs.
+
+use crate::protocol::{
+    AdapterReport, Request, Response, SceneOutcome, SceneRequest, SceneResponse, PROTOCOL_VERSION,
+    REQUEST_ENV, RESPONSE_FILE,
+};
+use crate::{Exercise, Gpu, Target};
+use std::panic::{self, AssertUnwindSafe};
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+
+/// Where the last panic happened and what it said, recorded by the panic hook so that a student's
+/// panic can be reported with its location.
+static LAST_PANIC: Mutex<Option<(String, Option<String>)>> = Mutex::new(None);
+
+/// The `main` of every exercise: `fn main() -> ExitCode { headless::run::<MyExercise>() }`.
+///
+/// Exit status 0 means the request was followed (whatever the student's code did in each scene);
+/// anything else means the request could not be followed, and the harness reports why.
+pub fn run<E: Exercise>() -> ExitCode {
+    let Some(request_path) = std::env::var_os(REQUEST_ENV) else {
+        eprintln!(
+            "This is a shader-kata exercise: the grader runs it and renders it offscreen.\n\
+             Grade it with `cargo run -p harness -- check EXERCISE` (for example ex2) from the \
+             course's root folder; it writes the images it rendered under target/kata/."
+        );
+        return ExitCode::from(2);
+    };
+    let request: Request = match std::fs::read(&request_path)
+        .map_err(|e| e.to_string())
+        .and_then(|bytes| serde_json::from_slice(&bytes).map_err(|e| e.to_string()))
+    {
+        Ok(request) => request,
+        Err(e) => {
+            eprintln!("cannot read the grader's request {request_path:?}: {e}");
+            return ExitCode::from(3);
+        }
+    };
+    if request.protocol != PROTOCOL_VERSION {
+        eprintln!(
+            "the grader speaks runner protocol {} but this build speaks {PROTOCOL_VERSION}",
+            request.protocol
+        );
+        return ExitCode::from(3);
+    }
+    match follow::<E>(&request) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("runner failed: {e}");
+            ExitCode::from(3)
+        }
+    }
+}
+
+fn follow<E: Exercise>(request: &Request) -> std::io::Result<()> {
+    let mut response = Response {
+        protocol: PROTOCOL_VERSION,
+        adapter: None,
+        gpu_error: None,
+        scenes: Vec::new(),
+    };
+    let gpu = match Gpu::new(&request.adapter, request.shader_dir.clone()) {
+        Ok(gpu) => gpu,
+        Err(e) => {
+            response.gpu_error = Some(e.to_string());
+            return write_response(&request.output_dir, &response);
+        }
+    };
+    response.adapter = Some(AdapterReport::from_info(&gpu.adapter.get_info()));
+    write_response(&request.output_dir, &response)?;
+
+    // wgpu's default handler panics on a validation error; collect them instead, so that a
+    // mistake in a pipeline becomes feedback rather than a crash.
+    let gpu_errors = Arc::new(Mutex::new(Vec::<String>::new()));
+    let sink = Arc::clone(&gpu_errors);
+    gpu.device.on_uncaptured_error(Box::new(move |error| {
+        sink.lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push(error.to_string());
+    }));
+    install_panic_recorder();
+
+    for scene in &request.scenes {
+        let outcome = render_scene::<E>(&gpu, scene, &request.output_dir, &gpu_errors)?;
+        response.scenes.push(SceneResponse {
+            name: scene.name.clone(),
+            outcome,
+        });
+        write_response(&request.output_dir, &response)?;
+    }
+    Ok(())
+}
+
+fn render_scene<E: Exercise>(
+    gpu: &Gpu,
+    scene: &SceneRequest,
+    output_dir: &Path,
+    gpu_errors: &Mutex<Vec<String>>,
+) -> std::io::Result<SceneOutcome> {
+    let target = Target::new(&gpu.device, scene.width, scene.height, scene.format);
+    let drawn = panic::catch_unwind(AssertUnwindSafe(|| {
+        let mut exercise = E::new(gpu, &target);
+        exercise.render(gpu, &target, &scene.frame);
+    }));
+    gpu.device.poll(wgpu::Maintain::Wait);
+    let errors_so_far =
+        || std::mem::take(&mut *gpu_errors.lock().unwrap_or_else(|p| p.into_inner()));
+    if drawn.is_err() {
+        let (message, location) = LAST_PANIC
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
+            .unwrap_or_else(|| ("(no message)".to_string(), None));
+        return Ok(SceneOutcome::Panicked {
+            message,
+            location,
+            gpu_errors: errors_so_far(),
+        });
+    }
+    let pixels = target.read_rgba8(&gpu.device, &gpu.queue);
+    let file = format!("{}.rgba", scene.name);
+    std::fs::write(output_dir.join(&file), pixels)?;
+    Ok(SceneOutcome::Rendered {
+        file,
+        gpu_errors: errors_so_far(),
+    })
+}
+
+/// Keeps the default panic output (the harness captures stderr) and also records the panic's
+/// message and location for the response.
+fn install_panic_recorder() {
+    let default_hook = panic::take_hook();
+    panic::set_hook(Box::new(move |info| {
+        let message = if let Some(s) = info.payload().downcast_ref::<&str>() {
+            (*s).to_string()
+        } else if let Some(s) = info.payload().downcast_ref::<String>() {
+            s.clone()
+        } else {
+            "(a panic without a message)".to_string()
+        };
+        let location = info
+            .location()
+            .map(|l| format!("{}:{}:{}", l.file(), l.line(), l.column()));
+        *LAST_PANIC.lock().unwrap_or_else(|p| p.into_inner()) = Some((message, location));
+        default_hook(info);
+    }));
+}
+
+/// Replaces the response file atomically, so the harness never reads half a file.
+fn write_response(output_dir: &Path, response: &Response) -> std::io::Result<()> {
+    let json = serde_json::to_vec_pretty(response).map_err(std::io::Error::other)?;
+    let partial = output_dir.join(format!("{RESPONSE_FILE}.partial"));
+    std::fs::write(&partial, json)?;
+    std::fs::rename(partial, output_dir.join(RESPONSE_FILE))
+}
