@@ -1,0 +1,32 @@
+// Exercise 3: the triangle rotated by a time uniform.
+// This is Exercise 2's shader: make it rotate the triangle by `time` radians.
+
+// Vertex input: position and colour from the vertex buffer
+struct VertexInput {
+    @location(0) position: vec3<f32>,
+    @location(1) color: vec3<f32>,
+}
+
+// Output from vertex shader, input to fragment shader
+struct VertexOutput {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) color: vec3<f32>,
+}
+
+// TODO(ex3): declare the time uniform: @group(0) @binding(0) var<uniform> time: f32;
+
+@vertex
+fn vs_main(in: VertexInput) -> VertexOutput {
+    // TODO(ex3): rotate in.position around the Z axis by `time` radians, counter-clockwise:
+    //   x' = x * cos(angle) - y * sin(angle)
+    //   y' = x * sin(angle) + y * cos(angle)
+    var out: VertexOutput;
+    out.clip_position = vec4f(in.position, 1.0);
+    out.color = in.color;
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+    return vec4f(in.color, 1.0);
+}

@@ -1,0 +1,154 @@
+//! Exercise 3 (course section 10): animate the triangle with a time uniform.
+//!
+//! This starts as Exercise 2's solution. Add the time uniform buffer, its bind group layout and
+//! bind group, put the layout in the pipeline layout, write `frame.time` (seconds, supplied by
+//! the grader) into the buffer every frame and bind the group. The grader renders at several
+//! fixed times. Grade your work with `cargo run -p harness -- check ex3`.
+
+use headless::{Exercise, Frame, Gpu, Target};
+use std::process::ExitCode;
+use wgpu::util::DeviceExt;
+
+// Vertex data structure — must match the shader's VertexInput
+#[repr(C)]
+#[derive(Copy, Clone, bytemuck::Pod, bytemuck::Zeroable)]
+struct Vertex {
+    position: [f32; 3],
+    color: [f32; 3],
+}
+
+impl Vertex {
+    /// Describe the memory layout for the GPU.
+    fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &[
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Float32x3,
+                    offset: 0,
+                    shader_location: 0, // @location(0) position
+                },
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Float32x3,
+                    offset: 12,
+                    shader_location: 1, // @location(1) color
+                },
+            ],
+        }
+    }
+}
+
+// Three vertices forming a coloured triangle
+#[rustfmt::skip]
+const VERTICES: &[Vertex] = &[
+    Vertex { position: [0.0, 0.5, 0.0], color: [1.0, 0.0, 0.0] }, // top — red
+    Vertex { position: [-0.5, -0.5, 0.0], color: [0.0, 1.0, 0.0] }, // bottom-left — green
+    Vertex { position: [0.5, -0.5, 0.0], color: [0.0, 0.0, 1.0] }, // bottom-right — blue
+];
+
+/// Exercise 2's pipeline and vertex buffer.
+struct AnimatedTriangle {
+    pipeline: wgpu::RenderPipeline,
+    vertex_buffer: wgpu::Buffer,
+    // TODO(ex3): the time uniform buffer and its bind group.
+}
+
+impl Exercise for AnimatedTriangle {
+    fn new(gpu: &Gpu, target: &Target) -> Self {
+        let device = &gpu.device;
+        // Create the shader module from WGSL source
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("Triangle Shader"),
+            source: wgpu::ShaderSource::Wgsl(gpu.wgsl("shader.wgsl").into()),
+        });
+        // TODO(ex3): create the time uniform buffer (4 bytes, UNIFORM | COPY_DST), a bind group
+        // layout with one uniform buffer at binding 0 visible to the VERTEX stage, and the bind
+        // group; then list the layout in `bind_group_layouts` below (course section 10, step 2).
+
+        // Create the render pipeline
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("Pipeline Layout"),
+            bind_group_layouts: &[],
+            push_constant_ranges: &[],
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("Triangle Pipeline"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                buffers: &[Vertex::layout()],
+                compilation_options: Default::default(),
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.format,
+                    blend: Some(wgpu::BlendState::REPLACE),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+                compilation_options: Default::default(),
+            }),
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                strip_index_format: None,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: Some(wgpu::Face::Back),
+                unclipped_depth: false,
+                polygon_mode: wgpu::PolygonMode::Fill,
+                conservative: false,
+            },
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview: None,
+            cache: None,
+        });
+        // Create the vertex buffer
+        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("Vertex Buffer"),
+            contents: bytemuck::cast_slice(VERTICES),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        AnimatedTriangle {
+            pipeline,
+            vertex_buffer,
+        }
+    }
+
+    fn render(&mut self, gpu: &Gpu, target: &Target, _frame: &Frame) {
+        // TODO(ex3): write `frame.time` into the time buffer with `gpu.queue.write_buffer`
+        // (course section 10, step 3).
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("Triangle Pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.view,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: 0.1,
+                            g: 0.1,
+                            b: 0.1,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.pipeline);
+            // TODO(ex3): bind the time bind group at group 0 (course section 10, step 4).
+            pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
+            pass.draw(0..3, 0..1); // 3 vertices, 1 instance
+        }
+        gpu.queue.submit(std::iter::once(encoder.finish()));
+    }
+}
+
+fn main() -> ExitCode {
+    headless::run::<AnimatedTriangle>()
+}
