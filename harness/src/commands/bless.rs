@@ -1,0 +1,85 @@
+//! `bless EX`: render the solution and write its outputs as the references, saying what changed.
+//! Nothing else ever writes `reference/`.
+
+use super::{harness_failure, PASSED};
+use crate::cargo_build;
+use crate::course::Course;
+use crate::diagnostic::Severity;
+use crate::grade::{self, CheckOptions};
+use crate::reference::{relative_path, BlessChange, References};
+use crate::submission::Submission;
+use crate::wgsl;
+use crate::workspace::Workspace;
+use anyhow::{bail, Context};
+use std::process::ExitCode;
+
+/// Blesses the given exercises.
+pub fn run(exercises: &[String], options: &CheckOptions) -> ExitCode {
+    match bless_all(exercises, options) {
+        Ok(()) => ExitCode::from(PASSED),
+        Err(e) => harness_failure(&e, false),
+    }
+}
+
+fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()> {
+    let workspace = Workspace::locate();
+    let course = Course::load()?;
+    let mut references = References::open(&workspace.reference())?;
+    for id in exercises {
+        let exercise = course.exercise(id)?;
+        let submission = Submission::at(&workspace, &workspace.solutions().join(id));
+        let (files, missing) = submission.read(exercise);
+        if let Some(d) = missing.first() {
+            bail!("cannot bless {id}: {}", d.message);
+        }
+        for file in files.iter().filter(|f| f.relative.ends_with(".wgsl")) {
+            let outcome = wgsl::check_wgsl(&file.display, &file.bytes);
+            if let Some(d) = outcome
+                .diagnostics
+                .iter()
+                .find(|d| d.severity == Severity::Error)
+            {
+                bail!(
+                    "cannot bless {id}: {} is invalid: {}",
+                    file.display,
+                    d.message
+                );
+            }
+        }
+        let build = cargo_build::build(&workspace, id, &submission, &files, options.quiet)?;
+        let Some(binary) = build.binary else {
+            let first = build
+                .diagnostics
+                .first()
+                .map(|d| d.rendered.clone())
+                .or(build.cargo_error)
+                .unwrap_or_default();
+            bail!("cannot bless {id}: the solution does not build:\n{first}");
+        };
+        let key = grade::output_label(&workspace, exercise, &submission);
+        let rendered =
+            grade::run_scenes(&workspace, exercise, &submission, &binary, &key, options)?;
+        let adapter = rendered
+            .adapter
+            .context("the solution's run reported no adapter")?;
+        for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
+            let image = image.map_err(|check| {
+                anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
+            })?;
+            let change = references.bless(id, &scene.name, &image, &adapter)?;
+            let what = match change {
+                BlessChange::New => "new".to_string(),
+                BlessChange::Unchanged => "unchanged".to_string(),
+                BlessChange::Changed { ssim: Some(s) } => {
+                    format!("changed (SSIM {s:.6} against the old reference)")
+                }
+                BlessChange::Changed { ssim: None } => "changed".to_string(),
+            };
+            println!("reference/{}  {what}", relative_path(id, &scene.name));
+        }
+        println!("blessed {id} on {} ({})", adapter.name, adapter.driver_info);
+    }
+    references.save()?;
+    println!("wrote reference/{}", crate::reference::MANIFEST_FILE);
+    Ok(())
+}

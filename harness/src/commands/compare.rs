@@ -1,0 +1,59 @@
+//! `compare A.png B.png`: the grader's image metric on any two images, for instructors.
+
+use super::{harness_failure, PASSED};
+use crate::metric::ssim::ssim_rgb;
+use crate::render::Format;
+use anyhow::Context;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Prints canonical SSIM between two images (and image-compare's score beside it).
+pub fn run(a: &Path, b: &Path, format: Format) -> ExitCode {
+    match measure(a, b) {
+        Ok(value) => {
+            match format {
+                Format::Json => println!("{}", serde_json::to_string_pretty(&value).expect("json")),
+                Format::Text => {
+                    println!(
+                        "SSIM {:.6} (lowest channel; red {:.6}, green {:.6}, blue {:.6})",
+                        value["ssim"].as_f64().unwrap_or(f64::NAN),
+                        value["ssim_red"].as_f64().unwrap_or(f64::NAN),
+                        value["ssim_green"].as_f64().unwrap_or(f64::NAN),
+                        value["ssim_blue"].as_f64().unwrap_or(f64::NAN),
+                    );
+                    println!(
+                        "image-compare 0.5 RGB hybrid score {:.6} (not canonical SSIM; shown for comparison only)",
+                        value["image_compare_hybrid"].as_f64().unwrap_or(f64::NAN)
+                    );
+                }
+            }
+            ExitCode::from(PASSED)
+        }
+        Err(e) => harness_failure(&e, format == Format::Json),
+    }
+}
+
+fn measure(a: &Path, b: &Path) -> anyhow::Result<serde_json::Value> {
+    let load = |p: &Path| -> anyhow::Result<image::RgbaImage> {
+        Ok(image::open(p)
+            .with_context(|| format!("cannot read {} as an image", p.display()))?
+            .to_rgba8())
+    };
+    let (ia, ib) = (load(a)?, load(b)?);
+    let score = ssim_rgb(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let hybrid = image_compare::rgb_hybrid_compare(
+        &image::DynamicImage::ImageRgba8(ia).to_rgb8(),
+        &image::DynamicImage::ImageRgba8(ib).to_rgb8(),
+    )
+    .map(|s| s.score)
+    .ok();
+    Ok(serde_json::json!({
+        "a": a.display().to_string(),
+        "b": b.display().to_string(),
+        "ssim": score.score(),
+        "ssim_red": score.red,
+        "ssim_green": score.green,
+        "ssim_blue": score.blue,
+        "image_compare_hybrid": hybrid,
+    }))
+}

@@ -1,0 +1,27 @@
+//! Comparing a scene's output with its reference, and explaining what a failure means.
+
+pub mod colour;
+pub mod diagnose;
+pub mod picture;
+
+use image::{Rgba, RgbaImage};
+
+/// An RGB triple as feedback prints it: `rgb(100, 149, 237)`.
+pub fn rgb(p: Rgba<u8>) -> String {
+    format!("rgb({}, {}, {})", p[0], p[1], p[2])
+}
+
+/// True when every channel of `a` is within `tolerance` levels of `b` (alpha ignored).
+pub fn close(a: [u8; 3], b: [u8; 3], tolerance: u8) -> bool {
+    (0..3).all(|c| a[c].abs_diff(b[c]) <= tolerance)
+}
+
+/// The fraction of pixels whose RGB differs from `colour` by more than `tolerance`.
+pub fn fraction_not(image: &RgbaImage, colour: [u8; 3], tolerance: u8) -> f64 {
+    let total = (image.width() as u64 * image.height() as u64).max(1);
+    let off = image
+        .pixels()
+        .filter(|p| !close([p[0], p[1], p[2]], colour, tolerance))
+        .count() as u64;
+    off as f64 / total as f64
+}

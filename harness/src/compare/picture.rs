@@ -1,0 +1,207 @@
+//! The `ssim` comparison: canonical SSIM (lowest of R, G, B) against the reference, and on
+//! failure the diagnosis that explains it.
+
+use super::diagnose::{Mask, PERMUTATIONS};
+use super::{fraction_not, rgb};
+use crate::metric::region::region_ssim;
+use crate::metric::ssim::{ssim_rgb, ColourSsim, SsimError};
+use crate::report::CheckResult;
+use image::RgbaImage;
+
+/// Overlap of drawn pixels above which two shapes count as the same.
+const SAME_SHAPE_IOU: f64 = 0.9;
+
+/// What the picture check knows beyond the two images.
+pub struct PictureContext<'a> {
+    /// The pass mark.
+    pub min_ssim: f64,
+    /// The exercise animates with time (a mirrored shape then means a reversed rotation).
+    pub animated: bool,
+    /// For animated exercises: the student's image of the first scene, when this is another
+    /// scene at a different time, with that scene's name.
+    pub first_scene: Option<(&'a str, &'a RgbaImage, &'a RgbaImage)>,
+}
+
+/// Radius by which the drawn region is grown: the SSIM window's, so that edges count.
+const REGION_GROWTH: u32 = 5;
+
+/// The graded score: canonical SSIM per channel over the region drawn in either image (see
+/// [`crate::metric::region`]), against the background the reference shows at its corner.
+pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsim, SsimError> {
+    let bg = expected.get_pixel(0, 0);
+    let background = [bg[0], bg[1], bg[2]];
+    let region = Mask::drawn(actual, background)
+        .union_grown(&Mask::drawn(expected, background), REGION_GROWTH);
+    region_ssim(actual, expected, &region)
+}
+
+/// Grades one scene by SSIM and explains a failure.
+pub fn grade(
+    check: CheckResult,
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+    ctx: &PictureContext<'_>,
+) -> CheckResult {
+    let score = match graded_ssim(actual, expected) {
+        Ok(s) => s,
+        Err(e) => return check.fail(format!("The image could not be compared: {e}.")),
+    };
+    let whole = ssim_rgb(actual, expected)
+        .map(|s| s.score())
+        .unwrap_or(f64::NAN);
+    let check = with_metrics(check, &score, ctx.min_ssim).metric("ssim_whole_image", whole);
+    let s = score.score();
+    if s >= ctx.min_ssim {
+        return check.pass(format!(
+            "Matches the reference: SSIM {s:.4} over the drawn area (needs {:.2}).",
+            ctx.min_ssim
+        ));
+    }
+    let headline = format!(
+        "Differs from the reference: SSIM {s:.4} over the drawn area, needs {:.2} (red {:.3}, \
+         green {:.3}, blue {:.3}).",
+        ctx.min_ssim, score.red, score.green, score.blue
+    );
+    explain(check, &headline, actual, expected, ctx)
+}
+
+fn with_metrics(check: CheckResult, score: &ColourSsim, threshold: f64) -> CheckResult {
+    check
+        .metric("ssim", score.score())
+        .metric("ssim_threshold", threshold)
+        .metric("ssim_red", score.red)
+        .metric("ssim_green", score.green)
+        .metric("ssim_blue", score.blue)
+}
+
+fn explain(
+    check: CheckResult,
+    headline: &str,
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+    ctx: &PictureContext<'_>,
+) -> CheckResult {
+    let bg = *expected.get_pixel(0, 0);
+    let background = [bg[0], bg[1], bg[2]];
+    let first = *actual.get_pixel(0, 0);
+
+    if fraction_not(actual, [0, 0, 0], 0) == 0.0 && actual.pixels().all(|p| p[3] == 0) {
+        return check
+            .fail(format!(
+                "{headline} The target is still transparent black: nothing cleared it or drew \
+                 into it."
+            ))
+            .diagnose("nothing_rendered")
+            .hint(
+                "Begin a render pass on target.view (load: Clear, store: Store), draw in it, and \
+                 submit the encoder with gpu.queue.submit.",
+            );
+    }
+    if fraction_not(actual, [first[0], first[1], first[2]], 2) == 0.0 {
+        if super::close([first[0], first[1], first[2]], background, 2) {
+            return check
+                .fail(format!(
+                    "{headline} Only the background {} was drawn: no triangle reached the target.",
+                    rgb(bg)
+                ))
+                .diagnose("nothing_drawn")
+                .hint(
+                    "Check the winding order and cull mode (with front_face Ccw and cull_mode \
+                     Back, clockwise triangles are dropped), the vertex layout (stride, offsets, \
+                     formats), the draw call (draw(0..3, 0..1)), and that vs_main sets \
+                     clip_position with w = 1.0.",
+                );
+        }
+        return check
+            .fail(format!(
+                "{headline} The whole target is one colour, {}, where the reference shows a \
+                 triangle on {}.",
+                rgb(first),
+                rgb(bg)
+            ))
+            .diagnose("uniform")
+            .hint("Check the clear colour of the render pass and that the draw call runs.");
+    }
+    for p in PERMUTATIONS {
+        let permuted = p.apply_image(actual);
+        if graded_ssim(&permuted, expected).is_ok_and(|s| s.score() >= ctx.min_ssim) {
+            return check
+                .fail(format!(
+                    "{headline} The shape is right but {}.",
+                    p.describe()
+                ))
+                .diagnose("channels_swapped")
+                .hint(
+                    "Check the order of the colour components in VERTICES and in what fs_main \
+                     returns (in.color, not in.color.bgr), and the vertex attribute offsets.",
+                );
+        }
+    }
+    if let Some((name, first_actual, first_expected)) = ctx.first_scene {
+        let same_as_first = graded_ssim(actual, first_actual).is_ok_and(|s| s.score() >= 0.999);
+        let reference_moves =
+            graded_ssim(expected, first_expected).is_ok_and(|s| s.score() < ctx.min_ssim);
+        if same_as_first && reference_moves {
+            return check
+                .fail(format!(
+                    "{headline} Your image is the same as at scene {name}: the triangle does not \
+                     move with time."
+                ))
+                .diagnose("ignores_time")
+                .hint(
+                    "Write frame.time into the uniform buffer every frame (queue.write_buffer), \
+                     bind the group with set_bind_group(0, ...), and use `time` in vs_main.",
+                );
+        }
+    }
+    let drawn = Mask::drawn(actual, background);
+    let wanted = Mask::drawn(expected, background);
+    let direct = drawn.iou(&wanted);
+    if drawn.iou(&wanted.mirrored_x()) >= SAME_SHAPE_IOU && direct < SAME_SHAPE_IOU {
+        let (code, why, hint) = if ctx.animated {
+            (
+                "rotates_wrong_way",
+                "The shape is the reference's mirrored left to right: the triangle turns the \
+                 wrong way (clockwise).",
+                "The course turns counter-clockwise: x' = x * cos(a) - y * sin(a), y' = x * \
+                 sin(a) + y * cos(a). Check the signs.",
+            )
+        } else {
+            (
+                "mirrored",
+                "The shape is the reference's mirrored left to right.",
+                "Check the signs of the x coordinates in VERTICES and in vs_main.",
+            )
+        };
+        return check
+            .fail(format!("{headline} {why}"))
+            .diagnose(code)
+            .hint(hint);
+    }
+    if drawn.iou(&wanted.flipped_y()) >= SAME_SHAPE_IOU && direct < SAME_SHAPE_IOU {
+        return check
+            .fail(format!(
+                "{headline} The shape is the reference's upside down."
+            ))
+            .diagnose("upside_down")
+            .hint("Clip space has y pointing up: check the signs of the y coordinates.");
+    }
+    if direct >= SAME_SHAPE_IOU {
+        return check
+            .fail(format!(
+                "{headline} The shape is in the right place but its colours are off."
+            ))
+            .diagnose("wrong_colours")
+            .hint(
+                "Check the vertex colours, the colour attribute's offset (12) and format \
+                 (Float32x3), and that fs_main returns vec4f(in.color, 1.0).",
+            );
+    }
+    check
+        .fail(format!(
+            "{headline} The drawn area overlaps the reference's by {:.0}%.",
+            direct * 100.0
+        ))
+        .diagnose("differs")
+        .hint("Open the actual, expected and difference images named below side by side.")
+}

@@ -1,0 +1,181 @@
+//! The course as data: exercises, their shaders and scenes, points and hints, from `course.toml`.
+
+use anyhow::{bail, Context};
+use headless::protocol::{Frame, SceneRequest, TargetFormat};
+use serde::Deserialize;
+
+/// The course file, compiled in so that a submission cannot change what it is graded on.
+const COURSE_TOML: &str = include_str!("../course.toml");
+
+/// Every exercise, in course order.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Course {
+    /// Version of this file's shape.
+    pub format_version: u32,
+    /// The exercises, in course order.
+    #[serde(rename = "exercise")]
+    pub exercises: Vec<ExerciseSpec>,
+}
+
+/// One exercise.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExerciseSpec {
+    /// Folder name under `exercises/` and `solutions/`, e.g. `ex2`.
+    pub id: String,
+    /// What the student builds.
+    pub title: String,
+    /// Where the course teaches it.
+    pub section: String,
+    /// The format of the offscreen target every scene renders into.
+    pub target_format: TargetFormat,
+    /// WGSL files the exercise has, with the entry points each must define.
+    #[serde(default)]
+    pub shaders: Vec<ShaderSpec>,
+    /// The exercise animates with `frame.time`: scenes at different times must differ.
+    #[serde(default)]
+    pub animated: bool,
+    /// Hints, from the gentlest to the most explicit.
+    pub hints: Vec<String>,
+    /// The graded situations.
+    #[serde(rename = "scene")]
+    pub scenes: Vec<SceneSpec>,
+}
+
+/// A WGSL file of an exercise.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShaderSpec {
+    /// File name inside the exercise folder.
+    pub file: String,
+    /// Entry points the course's Rust side uses.
+    pub entry_points: Vec<EntryPointSpec>,
+}
+
+/// An entry point an exercise requires.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntryPointSpec {
+    /// Function name, e.g. `vs_main`.
+    pub name: String,
+    /// `vertex`, `fragment` or `compute`.
+    pub stage: Stage,
+}
+
+/// A shader stage as course.toml names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    /// `@vertex`.
+    Vertex,
+    /// `@fragment`.
+    Fragment,
+    /// `@compute`.
+    Compute,
+}
+
+impl Stage {
+    /// The naga stage.
+    pub fn to_naga(self) -> naga::ShaderStage {
+        match self {
+            Stage::Vertex => naga::ShaderStage::Vertex,
+            Stage::Fragment => naga::ShaderStage::Fragment,
+            Stage::Compute => naga::ShaderStage::Compute,
+        }
+    }
+}
+
+/// How a scene's image is compared with its reference.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CompareMode {
+    /// Every pixel must be one colour, the reference's, within `tolerance` levels.
+    Colour,
+    /// Canonical SSIM (lowest channel) at least `min_ssim`.
+    Ssim,
+}
+
+/// One graded situation.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Name, unique within the exercise; file stem of its reference.
+    pub name: String,
+    /// Target width (a multiple of 64).
+    pub width: u32,
+    /// Target height.
+    pub height: u32,
+    /// Seconds passed to `render` as `frame.time`.
+    #[serde(default)]
+    pub time: f32,
+    /// Points for this scene.
+    pub points: f64,
+    /// How it is compared.
+    pub compare: CompareMode,
+    /// For `colour`: allowed difference per channel, in levels.
+    #[serde(default)]
+    pub tolerance: Option<u8>,
+    /// For `ssim`: the pass mark.
+    #[serde(default)]
+    pub min_ssim: Option<f64>,
+}
+
+impl SceneSpec {
+    /// The request the runner receives for this scene.
+    pub fn request(&self, format: TargetFormat) -> SceneRequest {
+        SceneRequest {
+            name: self.name.clone(),
+            width: self.width,
+            height: self.height,
+            format,
+            frame: Frame { time: self.time },
+        }
+    }
+}
+
+impl Course {
+    /// The course compiled into this harness, checked for consistency.
+    pub fn load() -> anyhow::Result<Course> {
+        let course: Course = toml::from_str(COURSE_TOML).context("harness/course.toml")?;
+        course.validate()?;
+        Ok(course)
+    }
+
+    fn validate(&self) -> anyhow::Result<()> {
+        for ex in &self.exercises {
+            for scene in &ex.scenes {
+                if scene.width == 0 || scene.height == 0 || scene.width % 64 != 0 {
+                    bail!(
+                        "course.toml: {}/{}: width must be a non-zero multiple of 64",
+                        ex.id,
+                        scene.name
+                    );
+                }
+                let ok = match scene.compare {
+                    CompareMode::Colour => scene.tolerance.is_some(),
+                    CompareMode::Ssim => scene.min_ssim.is_some(),
+                };
+                if !ok {
+                    bail!(
+                        "course.toml: {}/{}: `colour` needs `tolerance`, `ssim` needs `min_ssim`",
+                        ex.id,
+                        scene.name
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The exercise with this id, or an error listing the ids there are.
+    pub fn exercise(&self, id: &str) -> anyhow::Result<&ExerciseSpec> {
+        self.exercises.iter().find(|e| e.id == id).with_context(|| {
+            let ids: Vec<&str> = self.exercises.iter().map(|e| e.id.as_str()).collect();
+            format!(
+                "there is no exercise '{id}'; the course has: {} (see `cargo run -p harness -- list`)",
+                ids.join(", ")
+            )
+        })
+    }
+}

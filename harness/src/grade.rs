@@ -1,0 +1,551 @@
+//! The flow of one check: files, WGSL, build, run, compare, report.
+
+use crate::cargo_build::{self, BuildOutcome};
+use crate::compare::{colour, picture};
+use crate::course::{CompareMode, ExerciseSpec, SceneSpec};
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::reference::References;
+use crate::report::{Artifact, CheckResult, GradeReport, Timings};
+use crate::submission::{SourceFile, Submission};
+use crate::workspace::Workspace;
+use crate::{images, runner, wgsl};
+use anyhow::bail;
+use headless::protocol::{Request, SceneOutcome, PROTOCOL_VERSION};
+use headless::AdapterChoice;
+use image::RgbaImage;
+use std::time::{Duration, Instant};
+
+/// How a check runs.
+#[derive(Debug, Clone)]
+pub struct CheckOptions {
+    /// The adapter to render on.
+    pub adapter: AdapterChoice,
+    /// How long the submission's process may run for all scenes together.
+    pub timeout: Duration,
+    /// No progress lines on stderr.
+    pub quiet: bool,
+}
+
+/// A scene's image, or the failed check that says why there is none.
+pub type SceneImage = Result<RgbaImage, Box<CheckResult>>;
+
+/// What running a built submission produced.
+pub struct Rendered {
+    /// The adapter it rendered on, as the child reported it.
+    pub adapter: Option<headless::protocol::AdapterReport>,
+    /// One entry per scene of the exercise, in order.
+    pub images: Vec<SceneImage>,
+    /// How long the child ran.
+    pub duration: Duration,
+}
+
+/// Runs a built submission on every scene of the exercise, in a child process.
+pub fn run_scenes(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    submission: &Submission,
+    binary: &std::path::Path,
+    key: &str,
+    options: &CheckOptions,
+) -> anyhow::Result<Rendered> {
+    let work_dir = workspace.kata().join("run").join(key);
+    let request = Request {
+        protocol: PROTOCOL_VERSION,
+        exercise: exercise.id.clone(),
+        adapter: options.adapter.clone(),
+        shader_dir: submission.dir.clone(),
+        output_dir: work_dir.join("out"),
+        scenes: exercise
+            .scenes
+            .iter()
+            .map(|s| s.request(exercise.target_format))
+            .collect(),
+    };
+    let run = runner::run(binary, &request, &work_dir, options.timeout)?;
+    let mut adapter = None;
+    if let Some(response) = &run.response {
+        if let Some(e) = &response.gpu_error {
+            bail!("the submission could not open the GPU: {e}");
+        }
+        adapter = response.adapter.clone();
+    }
+    let images = exercise
+        .scenes
+        .iter()
+        .map(|scene| scene_image(scene, &run, submission))
+        .collect();
+    Ok(Rendered {
+        adapter,
+        images,
+        duration: run.duration,
+    })
+}
+
+/// Grades one submission of one exercise. An `Err` is the harness's own failure (exit 2);
+/// everything the submission does wrong is in the report.
+pub fn check(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    submission: &Submission,
+    references: &References,
+    options: &CheckOptions,
+) -> anyhow::Result<GradeReport> {
+    let started = Instant::now();
+    // Fail fast, before a long build, when there is nothing to render on.
+    let instance = headless::gpu::vulkan_instance();
+    if let Err(e) = headless::gpu::select_adapter(&instance, &options.adapter) {
+        bail!("{e}");
+    }
+    drop(instance);
+    // References are checked up front too: a tampered or missing one is no student's fault.
+    let expected: Vec<RgbaImage> = exercise
+        .scenes
+        .iter()
+        .map(|s| references.load(&exercise.id, &s.name))
+        .collect::<anyhow::Result<_>>()?;
+
+    let mut checks = Vec::new();
+    let mut timings = Timings::default();
+    let (files, missing) = submission.read(exercise);
+    let files_ok = missing.is_empty();
+    checks.push(files_check(exercise, submission, missing));
+
+    let shaders_ok = files_ok && shader_checks(exercise, &files, &mut checks);
+    let build = if files_ok {
+        let outcome =
+            cargo_build::build(workspace, &exercise.id, submission, &files, options.quiet)?;
+        timings.build_ms = outcome.duration.as_millis() as u64;
+        checks.push(build_check(&outcome));
+        outcome.binary
+    } else {
+        checks.push(
+            CheckResult::new("build", "Rust builds", 0.0).skip("Not run: files are missing."),
+        );
+        None
+    };
+
+    let mut adapter = None;
+    match (build, shaders_ok) {
+        (Some(binary), true) => {
+            let key = output_label(workspace, exercise, submission);
+            let rendered = run_scenes(workspace, exercise, submission, &binary, &key, options)?;
+            timings.run_ms = rendered.duration.as_millis() as u64;
+            adapter = rendered.adapter;
+            let out_dir = workspace.kata().join("out").join(&key);
+            checks.extend(grade_scenes(
+                workspace,
+                exercise,
+                &rendered.images,
+                &expected,
+                &out_dir,
+            )?);
+        }
+        (_, shaders_ok) => {
+            let reason = if !files_ok {
+                "Not run: files are missing."
+            } else if !shaders_ok {
+                "Not run: fix the WGSL errors above first."
+            } else {
+                "Not run: the Rust code does not build."
+            };
+            for scene in &exercise.scenes {
+                checks.push(scene_check(scene).skip(reason));
+            }
+        }
+    }
+    timings.total_ms = started.elapsed().as_millis() as u64;
+    Ok(GradeReport::new(
+        &exercise.id,
+        &exercise.title,
+        submission.display.clone(),
+        adapter,
+        checks,
+        timings,
+    ))
+}
+
+fn files_check(
+    exercise: &ExerciseSpec,
+    submission: &Submission,
+    missing: Vec<Diagnostic>,
+) -> CheckResult {
+    let check = CheckResult::new("files", "The exercise's files are there", 0.0);
+    if missing.is_empty() {
+        let names: Vec<String> = std::iter::once("src/main.rs".to_string())
+            .chain(exercise.shaders.iter().map(|s| s.file.clone()))
+            .collect();
+        return check.pass(format!(
+            "Found {} in {}.",
+            names.join(" and "),
+            submission.display
+        ));
+    }
+    let mut check = check.fail(
+        missing
+            .iter()
+            .map(|d| d.message.clone())
+            .collect::<Vec<_>>()
+            .join("; ")
+            + ".",
+    );
+    check.hints = missing.iter().flat_map(|d| d.hints.clone()).collect();
+    check.diagnostics = missing;
+    check
+}
+
+/// Adds a `wgsl:` and an `entry-points:` check per shader; true when all passed.
+fn shader_checks(
+    exercise: &ExerciseSpec,
+    files: &[SourceFile],
+    checks: &mut Vec<CheckResult>,
+) -> bool {
+    let mut all_ok = true;
+    for spec in &exercise.shaders {
+        let Some(file) = files.iter().find(|f| f.relative == spec.file) else {
+            continue;
+        };
+        let outcome = wgsl::check_wgsl(&file.display, &file.bytes);
+        let errors = outcome
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        let mut check = CheckResult::new(
+            format!("wgsl:{}", spec.file),
+            format!("{} is valid WGSL", spec.file),
+            0.0,
+        );
+        check = if errors == 0 {
+            check.pass("naga parsed and validated it.")
+        } else {
+            all_ok = false;
+            let first = &outcome.diagnostics[0];
+            let at = first
+                .position()
+                .map(|p| format!(" at {p}"))
+                .unwrap_or_default();
+            check.fail(format!("{}{at}.", first.message.trim_end_matches('.')))
+        };
+        check.diagnostics = outcome.diagnostics;
+        checks.push(check);
+
+        let mut entry = CheckResult::new(
+            format!("entry-points:{}", spec.file),
+            format!("{} has the course's entry points", spec.file),
+            0.0,
+        );
+        let names = spec
+            .entry_points
+            .iter()
+            .map(|e| format!("`{}`", e.name))
+            .collect::<Vec<_>>()
+            .join(" and ");
+        entry = match &outcome.module {
+            None => entry.skip("Not run: the file does not parse."),
+            Some(module) => {
+                let source = String::from_utf8_lossy(&file.bytes);
+                let required: Vec<wgsl::EntryPointSpec> = spec
+                    .entry_points
+                    .iter()
+                    .map(|e| wgsl::EntryPointSpec {
+                        name: e.name.clone(),
+                        stage: e.stage.to_naga(),
+                    })
+                    .collect();
+                let found = wgsl::check_entry_points(&file.display, &source, module, &required);
+                if found.is_empty() {
+                    entry.pass(format!("Found {names}."))
+                } else {
+                    all_ok = false;
+                    let message = found
+                        .iter()
+                        .map(|d| d.message.trim_end_matches('.').to_string())
+                        .collect::<Vec<_>>()
+                        .join("; ");
+                    let mut entry = entry
+                        .fail(format!("{message}."))
+                        .diagnose("entry_point_missing");
+                    entry.diagnostics = found;
+                    entry
+                }
+            }
+        };
+        checks.push(entry);
+    }
+    all_ok
+}
+
+fn build_check(outcome: &BuildOutcome) -> CheckResult {
+    let seconds = outcome.duration.as_secs_f64();
+    let mut check = CheckResult::new("build", "Rust builds", 0.0);
+    check = if outcome.binary.is_some() && outcome.cached {
+        check.pass("Unchanged since it last built: reused that build.")
+    } else if outcome.binary.is_some() {
+        check.pass(format!("cargo build succeeded ({seconds:.1} s)."))
+    } else if let Some(first) = outcome
+        .diagnostics
+        .iter()
+        .find(|d| d.severity == Severity::Error)
+    {
+        let errors = outcome
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        let at = first
+            .position()
+            .map(|p| format!(" at {p}"))
+            .unwrap_or_default();
+        check
+            .fail(format!(
+                "The Rust code does not compile: {errors} error(s); the first is `{}`{at}.",
+                first.message
+            ))
+            .diagnose("compile_error")
+            .hint("Fix the first error first: later ones often follow from it.")
+    } else {
+        check.fail(format!(
+            "cargo build failed without a compiler error:\n{}",
+            outcome.cargo_error.clone().unwrap_or_default()
+        ))
+    };
+    check.diagnostics = outcome.diagnostics.clone();
+    check
+}
+
+fn scene_check(scene: &SceneSpec) -> CheckResult {
+    let title = if scene.time != 0.0 {
+        format!(
+            "scene {} ({}x{}, t = {} s)",
+            scene.name, scene.width, scene.height, scene.time
+        )
+    } else {
+        format!("scene {} ({}x{})", scene.name, scene.width, scene.height)
+    };
+    CheckResult::new(format!("scene:{}", scene.name), title, scene.points)
+}
+
+/// Reads one scene's raw output, or the failed check that says why there is none.
+fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submission) -> SceneImage {
+    let check = scene_check(scene);
+    let entry = run
+        .response
+        .as_ref()
+        .and_then(|r| r.scenes.iter().find(|s| s.name == scene.name));
+    let Some(entry) = entry else {
+        return Err(Box::new(not_rendered(check, run)));
+    };
+    match &entry.outcome {
+        SceneOutcome::Panicked {
+            message,
+            location,
+            gpu_errors,
+        } => {
+            let at = location
+                .as_deref()
+                .map(|l| submission_location(l, submission))
+                .unwrap_or_else(|| "your code".to_string());
+            let mut check = if message.starts_with("not yet implemented") {
+                check
+                    .fail(format!("Your code stopped at a TODO at {at}: {message}."))
+                    .diagnose("todo")
+                    .hint("Replace the todo!() with your code; the TODO comments above it say what to write.")
+            } else {
+                check
+                    .fail(format!("Your code panicked at {at}: {message}."))
+                    .diagnose("panicked")
+            };
+            check.diagnostics = gpu_diagnostics(gpu_errors);
+            Err(Box::new(check))
+        }
+        SceneOutcome::Rendered { file, gpu_errors } => {
+            if !gpu_errors.is_empty() {
+                let mut check = check
+                    .fail(format!(
+                        "wgpu reported {} validation error(s) while building or drawing this \
+                         scene; the first: {}",
+                        gpu_errors.len(),
+                        first_line_of_cause(&gpu_errors[0])
+                    ))
+                    .diagnose("gpu_validation_error")
+                    .hint("The full wgpu message is below; it names the call and the object (by its label) that is wrong.");
+                check.diagnostics = gpu_diagnostics(gpu_errors);
+                return Err(Box::new(check));
+            }
+            // Only a plain file name inside the output folder is accepted.
+            if file.contains('/') || file.contains('\\') || file.starts_with('.') {
+                return Err(Box::new(check.fail(format!(
+                    "The runner named an output file outside its folder: {file}."
+                ))));
+            }
+            let bytes = match std::fs::read(run.output_dir.join(file)) {
+                Ok(b) => b,
+                Err(e) => {
+                    return Err(Box::new(
+                        check.fail(format!("The scene's output {file} cannot be read: {e}.")),
+                    ));
+                }
+            };
+            match images::from_raw(scene.width, scene.height, bytes) {
+                Ok(image) => Ok(image),
+                Err(e) => Err(Box::new(
+                    check
+                        .fail(format!("The scene's output is malformed: {e}."))
+                        .diagnose("malformed_output"),
+                )),
+            }
+        }
+    }
+}
+
+fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
+    let tail = runner::last_lines(&run.stderr, 12);
+    let why = if run.timed_out {
+        return check
+            .fail(format!(
+                "Your program ran longer than {:.0} s and was stopped before this scene finished.",
+                run.duration.as_secs_f64()
+            ))
+            .diagnose("timeout")
+            .hint("Look for a loop that never ends, in Rust or in the shader, or a wait on a buffer that is never mapped.");
+    } else if let Some(e) = &run.response_error {
+        e.clone()
+    } else {
+        match run.status {
+            Some(status) => format!("Your program exited ({status}) before this scene finished."),
+            None => "Your program stopped before this scene finished.".to_string(),
+        }
+    };
+    let mut check = check.fail(why).diagnose("crashed");
+    if !tail.is_empty() {
+        check
+            .message
+            .push_str(&format!(" Its last output:\n{tail}"));
+    }
+    check
+}
+
+fn gpu_diagnostics(errors: &[String]) -> Vec<Diagnostic> {
+    errors
+        .iter()
+        .take(4)
+        .map(|e| {
+            let mut d = Diagnostic::error(first_line_of_cause(e));
+            d.original = Some(e.clone());
+            d
+        })
+        .collect()
+}
+
+/// The most specific line of a wgpu error ("Unable to find entry point 'vs_mian'"): wgpu puts
+/// the outermost context first and the cause last.
+fn first_line_of_cause(error: &str) -> String {
+    error
+        .lines()
+        .map(str::trim)
+        .rfind(|l| !l.is_empty())
+        .unwrap_or(error)
+        .to_string()
+}
+
+/// A panic location in the staged copy (`src/main.rs:12:5`) as the student's path.
+fn submission_location(location: &str, submission: &Submission) -> String {
+    if location.starts_with("src/") {
+        submission.display_path(location)
+    } else {
+        location.to_string()
+    }
+}
+
+fn grade_scenes(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    images: &[SceneImage],
+    expected: &[RgbaImage],
+    out_dir: &std::path::Path,
+) -> anyhow::Result<Vec<CheckResult>> {
+    if out_dir.exists() {
+        std::fs::remove_dir_all(out_dir)?;
+    }
+    let first = images.first().and_then(|i| i.as_ref().ok());
+    let mut checks = Vec::new();
+    for (i, scene) in exercise.scenes.iter().enumerate() {
+        let actual = match &images[i] {
+            Err(check) => {
+                checks.push((**check).clone());
+                continue;
+            }
+            Ok(img) => img,
+        };
+        let check = scene_check(scene);
+        let mut check = match scene.compare {
+            CompareMode::Colour => {
+                colour::grade(check, actual, &expected[i], scene.tolerance.unwrap_or(2))
+            }
+            CompareMode::Ssim => {
+                let first_scene = match (i, first, exercise.animated) {
+                    (1.., Some(first), true) => {
+                        Some((exercise.scenes[0].name.as_str(), first, &expected[0]))
+                    }
+                    _ => None,
+                };
+                let ctx = picture::PictureContext {
+                    min_ssim: scene.min_ssim.unwrap_or(0.95),
+                    animated: exercise.animated,
+                    first_scene,
+                };
+                picture::grade(check, actual, &expected[i], &ctx)
+            }
+        };
+        if !check.passed {
+            check.artifacts =
+                write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
+        }
+        checks.push(check);
+    }
+    Ok(checks)
+}
+
+fn write_artifacts(
+    workspace: &Workspace,
+    out_dir: &std::path::Path,
+    scene: &str,
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+) -> anyhow::Result<Vec<Artifact>> {
+    let mut artifacts = Vec::new();
+    for (kind, image) in [
+        ("actual", actual.clone()),
+        ("expected", expected.clone()),
+        ("difference", images::difference(actual, expected)),
+    ] {
+        let path = out_dir.join(format!("{scene}-{kind}.png"));
+        images::write_png(&path, &image)?;
+        artifacts.push(Artifact {
+            kind: kind.to_string(),
+            path: workspace.display(&path),
+        });
+    }
+    Ok(artifacts)
+}
+
+/// The folder name for a submission's outputs: `ex2` for the student's own exercise folder,
+/// `ex2-solution` for the solution, `ex2-KEY` for any other folder.
+pub fn output_label(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    submission: &Submission,
+) -> String {
+    let dir = &submission.dir;
+    if *dir == workspace.exercises().join(&exercise.id) {
+        exercise.id.clone()
+    } else if *dir == workspace.solutions().join(&exercise.id) {
+        format!("{}-solution", exercise.id)
+    } else {
+        format!(
+            "{}-{}",
+            exercise.id,
+            cargo_build::stage_key(&exercise.id, dir)
+        )
+    }
+}

@@ -1,0 +1,25 @@
+//! shader-kata's grader as a library: the binary in `main.rs` is a thin CLI over these modules.
+//!
+//! The flow of a check lives in [`grade`]; ARCHITECTURE.md at the workspace root walks through
+//! it and names the module for each step.
+
+pub mod cargo_build;
+pub mod commands;
+pub mod compare;
+pub mod course;
+pub mod diagnostic;
+pub mod grade;
+pub mod images;
+pub mod metric;
+pub mod progress;
+pub mod reference;
+pub mod render;
+pub mod report;
+pub mod runner;
+pub mod submission;
+pub mod wgsl;
+pub mod workspace;
+
+/// The wgpu version every exercise builds against (the course's API). Recorded in the
+/// reference manifest.
+pub const WGPU_VERSION: &str = "24.0.5";

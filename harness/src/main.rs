@@ -1,0 +1,127 @@
+//! The shader-kata grader CLI: `cargo run -p harness -- check ex2`.
+
+use clap::{Parser, Subcommand};
+use harness::commands::{self, check::Source};
+use harness::grade::CheckOptions;
+use harness::render::Format;
+use headless::AdapterChoice;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// Grades shader-kata exercises: validates the WGSL, builds and runs the Rust offscreen on
+/// lavapipe, and compares each scene with its reference.
+///
+/// Exit status: 0 passed, 1 not passed, 2 the harness itself could not grade.
+#[derive(Parser)]
+#[command(name = "harness", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options that choose where and how scenes render.
+#[derive(clap::Args, Clone)]
+struct RenderArgs {
+    /// Vulkan adapter: `lavapipe` (the default, what references are made on) or part of another
+    /// adapter's name, e.g. `nvidia`.
+    #[arg(long, env = "KATA_ADAPTER", default_value = "lavapipe")]
+    adapter: String,
+    /// Seconds the submission's process may run for all its scenes.
+    #[arg(long, default_value_t = 60)]
+    timeout: u64,
+    /// No progress lines on stderr.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+impl RenderArgs {
+    fn options(&self) -> CheckOptions {
+        CheckOptions {
+            adapter: AdapterChoice::parse(&self.adapter),
+            timeout: Duration::from_secs(self.timeout),
+            quiet: self.quiet,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Grade an exercise (yours under exercises/, the solution, or any folder).
+    Check {
+        /// Exercise id, e.g. ex2.
+        #[arg(required_unless_present = "all")]
+        exercise: Option<String>,
+        /// Grade every exercise in course order.
+        #[arg(long, conflicts_with = "exercise")]
+        all: bool,
+        /// Grade solutions/EX instead of exercises/EX.
+        #[arg(long, conflicts_with = "submission")]
+        solution: bool,
+        /// Grade this folder, laid out like exercises/EX (src/main.rs and the shaders).
+        #[arg(long, value_name = "DIR", conflicts_with = "all")]
+        submission: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// List the exercises with their status.
+    List,
+    /// Render the solutions and write them as references (instructors).
+    Bless {
+        /// Exercise ids.
+        #[arg(required = true)]
+        exercises: Vec<String>,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Print the grader's SSIM between two images.
+    Compare {
+        /// First image (PNG).
+        a: PathBuf,
+        /// Second image (PNG).
+        b: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+}
+
+fn main() -> ExitCode {
+    // Mesa's device-select layer prints two harmless warnings when XDG_RUNTIME_DIR is unset
+    // (CI, containers); the harness opens Vulkan itself to check for an adapter.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check {
+            exercise,
+            all,
+            solution,
+            submission,
+            format,
+            render,
+        } => {
+            let exercises = if all {
+                match harness::course::Course::load() {
+                    Ok(c) => c.exercises.iter().map(|e| e.id.clone()).collect(),
+                    Err(e) => return commands::harness_failure(&e, format == Format::Json),
+                }
+            } else {
+                vec![exercise.expect("clap requires it")]
+            };
+            let source = match (solution, submission) {
+                (true, _) => Source::Solution,
+                (false, Some(dir)) => Source::Folder(dir),
+                (false, None) => Source::Exercise,
+            };
+            commands::check::run(&exercises, &source, format, &render.options())
+        }
+        Command::List => commands::list::run(),
+        Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
+        Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
+    }
+}

@@ -1,0 +1,204 @@
+//! The grade report: the one model every output format (text, JSON) renders.
+
+use crate::diagnostic::Diagnostic;
+use headless::protocol::AdapterReport;
+use serde::{Deserialize, Serialize};
+
+/// Bumped when the JSON shape changes incompatibly; documented in ARCHITECTURE.md.
+pub const REPORT_SCHEMA_VERSION: u32 = 1;
+
+/// What became of one check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// The check ran and the submission met it.
+    Pass,
+    /// The check ran and the submission did not meet it.
+    Fail,
+    /// The check could not run because an earlier one failed (the message says which).
+    Skipped,
+}
+
+/// An image the grader wrote for the student to look at.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Artifact {
+    /// `actual`, `expected` or `difference`.
+    pub kind: String,
+    /// Path relative to the workspace root when inside it, else absolute.
+    pub path: String,
+}
+
+/// One graded check: a gate (files, WGSL, build) worth no points, or a scene worth points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckResult {
+    /// Stable identifier: `files`, `wgsl:shader.wgsl`, `entry-points:shader.wgsl`, `build`,
+    /// `scene:NAME`.
+    pub name: String,
+    /// What the check is about, in a few words.
+    pub title: String,
+    /// `verdict == Pass`, for readers that want a bool.
+    pub passed: bool,
+    /// Pass, fail or skipped.
+    pub verdict: Verdict,
+    /// Points earned.
+    pub score: f64,
+    /// Points available.
+    pub max_score: f64,
+    /// One paragraph of feedback: what was measured and, on failure, what is wrong.
+    pub message: String,
+    /// A machine-readable name for the mistake found, e.g. `channels_swapped`, when one was.
+    pub diagnosis: Option<String>,
+    /// What to try next.
+    pub hints: Vec<String>,
+    /// Findings in the student's files, with locations.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Measured values, e.g. `ssim` and `ssim_threshold`.
+    pub metrics: Vec<Metric>,
+    /// Images written for this check.
+    pub artifacts: Vec<Artifact>,
+}
+
+/// A named measurement attached to a check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metric {
+    /// e.g. `ssim`, `ssim_threshold`, `ssim_red`.
+    pub name: String,
+    /// The value.
+    pub value: f64,
+}
+
+impl CheckResult {
+    /// A check worth `max_score` points, not yet decided (a failure with no message).
+    pub fn new(name: impl Into<String>, title: impl Into<String>, max_score: f64) -> Self {
+        CheckResult {
+            name: name.into(),
+            title: title.into(),
+            passed: false,
+            verdict: Verdict::Fail,
+            score: 0.0,
+            max_score,
+            message: String::new(),
+            diagnosis: None,
+            hints: Vec::new(),
+            diagnostics: Vec::new(),
+            metrics: Vec::new(),
+            artifacts: Vec::new(),
+        }
+    }
+
+    /// Marks the check passed with full points.
+    pub fn pass(mut self, message: impl Into<String>) -> Self {
+        self.verdict = Verdict::Pass;
+        self.passed = true;
+        self.score = self.max_score;
+        self.message = message.into();
+        self
+    }
+
+    /// Marks the check failed with no points.
+    pub fn fail(mut self, message: impl Into<String>) -> Self {
+        self.verdict = Verdict::Fail;
+        self.passed = false;
+        self.score = 0.0;
+        self.message = message.into();
+        self
+    }
+
+    /// Marks the check as not run because of `reason`.
+    pub fn skip(mut self, reason: impl Into<String>) -> Self {
+        self.verdict = Verdict::Skipped;
+        self.passed = false;
+        self.score = 0.0;
+        self.message = reason.into();
+        self
+    }
+
+    /// Names the mistake found.
+    pub fn diagnose(mut self, code: &str) -> Self {
+        self.diagnosis = Some(code.to_string());
+        self
+    }
+
+    /// Adds a hint.
+    pub fn hint(mut self, hint: impl Into<String>) -> Self {
+        self.hints.push(hint.into());
+        self
+    }
+
+    /// Adds a metric.
+    pub fn metric(mut self, name: &str, value: f64) -> Self {
+        self.metrics.push(Metric {
+            name: name.to_string(),
+            value,
+        });
+        self
+    }
+}
+
+/// Time spent in each phase, in milliseconds (redacted in snapshots: it varies run to run).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timings {
+    /// Building the submission's Rust with cargo.
+    pub build_ms: u64,
+    /// Running the submission's process (all scenes).
+    pub run_ms: u64,
+    /// The whole check, start to report.
+    pub total_ms: u64,
+}
+
+/// The grade of one submission of one exercise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GradeReport {
+    /// [`REPORT_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Exercise id, e.g. `ex2`.
+    pub exercise: String,
+    /// Exercise title.
+    pub title: String,
+    /// The folder graded, as given (relative to the workspace when inside it).
+    pub submission: String,
+    /// Every check passed.
+    pub passed: bool,
+    /// Points earned, the sum over checks.
+    pub score: f64,
+    /// Points available.
+    pub max_score: f64,
+    /// The adapter the scenes were rendered on; `None` when nothing ran.
+    pub adapter: Option<AdapterReport>,
+    /// The checks, in the order they ran.
+    pub checks: Vec<CheckResult>,
+    /// Phase timings.
+    pub timings: Timings,
+}
+
+impl GradeReport {
+    /// Builds the report from its checks, deriving `passed`, `score` and `max_score`.
+    pub fn new(
+        exercise: &str,
+        title: &str,
+        submission: String,
+        adapter: Option<AdapterReport>,
+        checks: Vec<CheckResult>,
+        timings: Timings,
+    ) -> Self {
+        let score = checks.iter().map(|c| c.score).sum();
+        let max_score = checks.iter().map(|c| c.max_score).sum();
+        GradeReport {
+            schema_version: REPORT_SCHEMA_VERSION,
+            exercise: exercise.to_string(),
+            title: title.to_string(),
+            submission,
+            passed: checks.iter().all(|c| c.passed),
+            score,
+            max_score,
+            adapter,
+            checks,
+            timings,
+        }
+    }
+
+    /// The first check that did not pass, for one-line summaries.
+    pub fn first_failure(&self) -> Option<&CheckResult> {
+        self.checks.iter().find(|c| !c.passed)
+    }
+}
