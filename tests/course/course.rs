@@ -1,0 +1,105 @@
+//! The course as shipped: every solution scores full marks, every stub fails and says what is
+//! missing.
+
+use crate::support::{check, harness};
+
+const EXERCISES: [&str; 3] = ["ex1", "ex2", "ex3"];
+
+#[test]
+fn every_solution_scores_full_marks() {
+    for ex in EXERCISES {
+        let run = harness(&["check", ex, "--solution", "--format", "json", "-q"]);
+        assert_eq!(run.code(), 0, "{}", run.explain());
+        let report = run.json();
+        assert_eq!(report["passed"], true, "{}", run.explain());
+        assert!(report["max_score"].as_f64().unwrap() > 0.0);
+        assert_eq!(report["score"], report["max_score"], "{}", run.explain());
+        assert_eq!(report["exercise"], ex);
+        assert!(
+            report["adapter"]["name"]
+                .as_str()
+                .unwrap()
+                .contains("llvmpipe"),
+            "graded on lavapipe by default: {}",
+            run.explain()
+        );
+    }
+}
+
+#[test]
+fn every_stub_fails_and_names_what_is_missing() {
+    // (exercise, the check that fails first with points, the diagnosis, a word the message has)
+    let expected = [
+        ("ex1", "scene:clear", "todo", "clear the target"),
+        (
+            "ex2",
+            "scene:triangle",
+            "todo",
+            "create the render pipeline",
+        ),
+        ("ex3", "scene:t1", "ignores_time", "does not move with time"),
+    ];
+    for (ex, name, diagnosis, words) in expected {
+        let run = harness(&["check", ex, "--format", "json", "-q"]);
+        assert_eq!(run.code(), 1, "{}", run.explain());
+        let report = run.json();
+        assert_eq!(report["passed"], false);
+        let failed = check(&report, name);
+        assert_eq!(failed["passed"], false, "{}", run.explain());
+        assert_eq!(failed["diagnosis"], diagnosis, "{}", run.explain());
+        let message = failed["message"].as_str().unwrap();
+        assert!(message.contains(words), "{ex}: {message}");
+    }
+}
+
+#[test]
+fn stubs_have_todo_markers_and_the_course_has_hints() {
+    let root = crate::support::root();
+    for ex in EXERCISES {
+        let main =
+            std::fs::read_to_string(root.join("exercises").join(ex).join("src/main.rs")).unwrap();
+        assert!(
+            main.contains(&format!("TODO({ex})")),
+            "{ex} stub has no TODO({ex}) marker"
+        );
+    }
+    let run = harness(&["list"]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    for ex in EXERCISES {
+        assert!(run.stdout().contains(ex), "{}", run.explain());
+    }
+}
+
+#[test]
+fn an_unknown_exercise_is_a_harness_error_with_the_list() {
+    let run = harness(&["check", "ex99", "--format", "json", "-q"]);
+    assert_eq!(run.code(), 2, "{}", run.explain());
+    let error = run.json()["error"].as_str().unwrap().to_string();
+    assert!(error.contains("ex1, ex2, ex3"), "{error}");
+}
+
+#[test]
+fn a_missing_submission_folder_is_reported_not_crashed() {
+    let run = harness(&[
+        "check",
+        "ex2",
+        "--submission",
+        "/nonexistent/kata",
+        "--format",
+        "json",
+        "-q",
+    ]);
+    assert_eq!(run.code(), 1, "{}", run.explain());
+    let report = run.json();
+    assert_eq!(check(&report, "files")["passed"], false);
+    assert_eq!(check(&report, "scene:triangle")["verdict"], "skipped");
+}
+
+#[test]
+fn compare_prints_canonical_ssim() {
+    let reference = crate::support::root().join("reference/ex2/triangle.png");
+    let path = reference.to_str().unwrap();
+    let run = harness(&["compare", path, path, "--format", "json"]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert_eq!(run.json()["ssim"], 1.0);
+}

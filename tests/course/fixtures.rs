@@ -1,0 +1,81 @@
+//! Fixture submissions, each failing on the check it targets with the diagnosis it must get, or
+//! passing when it is a correct-but-different solution. The harness builds each one from a
+//! folder outside the workspace.
+
+use crate::support::{check, fixtures, harness, materialise};
+
+fn run_fixtures(exercise: &str) {
+    let names = fixtures(exercise);
+    assert!(!names.is_empty(), "no fixtures for {exercise}");
+    let mut failures = Vec::new();
+    for name in &names {
+        let (dir, fixture) = materialise(exercise, name);
+        let run = harness(&[
+            "check",
+            exercise,
+            "--submission",
+            dir.to_str().unwrap(),
+            "--format",
+            "json",
+            "-q",
+        ]);
+        let report = run.json();
+        let expect = &fixture.expect;
+        let mut problems = Vec::new();
+        if report["passed"] != expect.passed {
+            problems.push(format!(
+                "passed is {}, expected {}",
+                report["passed"], expect.passed
+            ));
+        }
+        let want_code = if expect.passed { 0 } else { 1 };
+        if run.code() != want_code {
+            problems.push(format!("exit code {}, expected {want_code}", run.code()));
+        }
+        if let Some(name) = &expect.check {
+            let c = check(&report, name);
+            if c["passed"] != false {
+                problems.push(format!("check {name} passed, expected it to fail"));
+            }
+            if let Some(d) = &expect.diagnosis {
+                if c["diagnosis"] != d.as_str() {
+                    problems.push(format!(
+                        "check {name} diagnosis {}, expected {d}",
+                        c["diagnosis"]
+                    ));
+                }
+            }
+            if let Some(words) = &expect.message_contains {
+                if !c["message"].as_str().unwrap_or("").contains(words.as_str()) {
+                    problems.push(format!(
+                        "check {name} message lacks {words:?}: {}",
+                        c["message"]
+                    ));
+                }
+            }
+        }
+        if !problems.is_empty() {
+            failures.push(format!(
+                "{exercise}/{name}: {}\n{}",
+                problems.join("; "),
+                run.explain()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn ex1_fixtures() {
+    run_fixtures("ex1");
+}
+
+#[test]
+fn ex2_fixtures() {
+    run_fixtures("ex2");
+}
+
+#[test]
+fn ex3_fixtures() {
+    run_fixtures("ex3");
+}

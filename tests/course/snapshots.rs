@@ -1,0 +1,92 @@
+//! Snapshots of the feedback itself, text and JSON, with what varies run to run redacted
+//! (the fixture's folder, timings, the adapter).
+
+use crate::support::{harness, materialise};
+
+fn settings() -> insta::Settings {
+    let mut settings = insta::Settings::clone_current();
+    let tmp = std::env::temp_dir().join("shader-kata-fixtures");
+    settings.add_filter(&regex_escape(tmp.to_str().unwrap()), "[fixtures]");
+    settings.add_filter(r"-[0-9a-f]{10}/", "-[key]/");
+    settings.add_filter(r"rendered on [^\n]*", "rendered on [adapter]");
+    // Whether cargo ran or a cached build was reused depends on which test ran first.
+    settings.add_filter(
+        r"(cargo build succeeded \(\d+\.\d s\)|Unchanged since it last built: reused that build)\.",
+        "[build outcome].",
+    );
+    settings.set_snapshot_path("snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings
+}
+
+fn regex_escape(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '/' || c == '_' || c == '-' {
+                c.to_string()
+            } else {
+                format!("\\{c}")
+            }
+        })
+        .collect()
+}
+
+fn text_of(exercise: &str, fixture: &str) -> String {
+    let (dir, _) = materialise(exercise, fixture);
+    let run = harness(&[
+        "check",
+        exercise,
+        "--submission",
+        dir.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(run.code(), 1, "{}", run.explain());
+    run.stdout()
+}
+
+#[test]
+fn text_feedback_for_swapped_channels() {
+    let text = text_of("ex2", "channels_swapped");
+    settings().bind(|| insta::assert_snapshot!("ex2_channels_swapped_text", text));
+}
+
+#[test]
+fn text_feedback_for_a_wgsl_syntax_error() {
+    let text = text_of("ex2", "wgsl_syntax_error");
+    settings().bind(|| insta::assert_snapshot!("ex2_wgsl_syntax_error_text", text));
+}
+
+#[test]
+fn text_feedback_for_double_gamma() {
+    let text = text_of("ex1", "double_gamma");
+    settings().bind(|| insta::assert_snapshot!("ex1_double_gamma_text", text));
+}
+
+#[test]
+fn json_report_for_swapped_channels() {
+    let (dir, _) = materialise("ex2", "channels_swapped");
+    let run = harness(&[
+        "check",
+        "ex2",
+        "--submission",
+        dir.to_str().unwrap(),
+        "--format",
+        "json",
+        "-q",
+    ]);
+    assert_eq!(run.code(), 1, "{}", run.explain());
+    let mut report = run.json();
+    for check in report["checks"].as_array_mut().unwrap() {
+        if check["name"] == "build" {
+            check["message"] = "[build outcome]".into();
+        }
+    }
+    settings().bind(|| {
+        insta::assert_json_snapshot!("ex2_channels_swapped_json", report, {
+            ".adapter" => "[adapter]",
+            ".timings" => "[timings]",
+            ".submission" => "[submission]",
+            ".checks[].artifacts[].path" => "[path]",
+        })
+    });
+}

@@ -1,0 +1,204 @@
+//! Test support: materialise fixture submissions outside the workspace and run the real harness
+//! binary on them.
+//!
+//! A fixture is a folder `tests/fixtures/EX/NAME/` with a `fixture.toml`:
+//! ```toml
+//! base = "solution"            # start from solutions/EX (or "stub": exercises/EX)
+//! [[edit]]                     # exact text replacements; the test fails if `find` is absent,
+//! file = "shader.wgsl"         # so a fixture cannot silently stop testing anything
+//! find = "in.color, 1.0"
+//! replace = "in.color.bgr, 1.0"
+//! [expect]
+//! passed = false
+//! check = "scene:triangle"     # the check that must fail
+//! diagnosis = "channels_swapped"
+//! ```
+//! Any other file in the fixture folder (e.g. `src/main.rs`) replaces the base's copy.
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .canonicalize()
+        .unwrap()
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fixture {
+    pub base: String,
+    #[serde(default)]
+    pub edit: Vec<Edit>,
+    pub expect: Expect,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Edit {
+    pub file: String,
+    pub find: String,
+    pub replace: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Expect {
+    pub passed: bool,
+    /// The check that must fail (when `passed` is false).
+    pub check: Option<String>,
+    /// The diagnosis that check must carry.
+    pub diagnosis: Option<String>,
+    /// Text the failing check's message must contain.
+    pub message_contains: Option<String>,
+}
+
+/// The result of one harness run.
+pub struct Run {
+    pub output: Output,
+    pub command: String,
+}
+
+impl Run {
+    pub fn code(&self) -> i32 {
+        self.output.status.code().unwrap_or(-1)
+    }
+
+    pub fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.output.stdout).into_owned()
+    }
+
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::from_slice(&self.output.stdout)
+            .unwrap_or_else(|e| panic!("{}\nstdout is not JSON: {e}", self.explain()))
+    }
+
+    /// Everything needed to investigate a failure: the command, its status and its output.
+    pub fn explain(&self) -> String {
+        format!(
+            "command: {}\nstatus: {}\n--- stdout\n{}\n--- stderr\n{}",
+            self.command,
+            self.output.status,
+            self.stdout(),
+            String::from_utf8_lossy(&self.output.stderr)
+        )
+    }
+}
+
+/// Runs the harness binary with `args`.
+pub fn harness(args: &[&str]) -> Run {
+    let output = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .args(args)
+        .env("NO_COLOR", "1")
+        .env_remove("KATA_ADAPTER")
+        .output()
+        .expect("the harness binary runs");
+    Run {
+        output,
+        command: format!("harness {}", args.join(" ")),
+    }
+}
+
+/// Copies `from` (the files an exercise has) into `to`.
+fn copy_tree(from: &Path, to: &Path) {
+    for entry in std::fs::read_dir(from).unwrap().flatten() {
+        let path = entry.path();
+        let dest = to.join(entry.file_name());
+        if path.is_dir() {
+            std::fs::create_dir_all(&dest).unwrap();
+            copy_tree(&path, &dest);
+        } else {
+            std::fs::copy(&path, &dest).unwrap();
+        }
+    }
+}
+
+/// Builds a fixture's submission in a fresh folder outside the workspace and returns it with
+/// the fixture's expectations.
+pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
+    let fixture_dir = root().join("tests/fixtures").join(exercise).join(name);
+    let fixture: Fixture = toml::from_str(
+        &std::fs::read_to_string(fixture_dir.join("fixture.toml"))
+            .unwrap_or_else(|e| panic!("{}: {e}", fixture_dir.display())),
+    )
+    .unwrap_or_else(|e| panic!("{}/fixture.toml: {e}", fixture_dir.display()));
+    let base = match fixture.base.as_str() {
+        "solution" => root().join("solutions").join(exercise),
+        "stub" => root().join("exercises").join(exercise),
+        other => panic!("{name}: unknown base {other}"),
+    };
+    let dir = std::env::temp_dir()
+        .join("shader-kata-fixtures")
+        .join(format!("{exercise}-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for file in ["src", "shader.wgsl"] {
+        let from = base.join(file);
+        if from.is_dir() {
+            std::fs::create_dir_all(dir.join(file)).unwrap();
+            copy_tree(&from, &dir.join(file));
+        } else if from.exists() {
+            std::fs::copy(&from, dir.join(file)).unwrap();
+        }
+    }
+    for entry in walk(&fixture_dir) {
+        let relative = entry.strip_prefix(&fixture_dir).unwrap();
+        if relative != Path::new("fixture.toml") {
+            let dest = dir.join(relative);
+            std::fs::create_dir_all(dest.parent().unwrap()).unwrap();
+            std::fs::copy(&entry, dest).unwrap();
+        }
+    }
+    for edit in &fixture.edit {
+        let path = dir.join(&edit.file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains(&edit.find),
+            "fixture {exercise}/{name}: {} does not contain {:?}; update the fixture",
+            edit.file,
+            edit.find
+        );
+        std::fs::write(&path, text.replacen(&edit.find, &edit.replace, 1)).unwrap();
+    }
+    (dir, fixture)
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            files.extend(walk(&path));
+        } else {
+            files.push(path);
+        }
+    }
+    files
+}
+
+/// The fixture names of an exercise.
+pub fn fixtures(exercise: &str) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(root().join("tests/fixtures").join(exercise))
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.path().join("fixture.toml").exists())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// The check named `name` in a JSON report.
+pub fn check<'a>(report: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    report["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no check {name} in {report:#}"))
+}
