@@ -174,8 +174,11 @@ fn content_key(
     }
     framework.sort();
     framework.push(workspace.root.join("Cargo.lock"));
+    // Paths are hashed relative to the workspace, so that the same course checked out elsewhere
+    // (another machine, a CI runner) finds the same keys.
     for path in framework {
-        hash.update(path.as_os_str().as_encoded_bytes());
+        let relative = path.strip_prefix(&workspace.root).unwrap_or(&path);
+        hash.update(relative.as_os_str().as_encoded_bytes());
         hash.update(std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?);
     }
     // The package name is derived from the folder; leave it out so identical code shares a key.
@@ -196,7 +199,7 @@ fn content_key(
 /// costs no space; cargo writes a new file on its next build rather than changing this one.
 fn keep(binary: &Path, cached: &Path, diagnostics: &[Diagnostic]) -> anyhow::Result<()> {
     std::fs::create_dir_all(cached.parent().expect("has a parent"))?;
-    let partial = cached.with_extension("partial");
+    let partial = cached.with_extension(format!("{}.partial", std::process::id()));
     let _ = std::fs::remove_file(&partial);
     if std::fs::hard_link(binary, &partial).is_err() {
         std::fs::copy(binary, &partial).with_context(|| format!("copying {}", binary.display()))?;
@@ -284,10 +287,11 @@ fn stage_sources(
         })
         .collect();
     sources.sort();
-    // The manifest without its package name line, which differs per folder.
+    // The manifest without its package name (it differs per folder) and the framework's
+    // absolute path (it differs per checkout; the framework's sources are hashed instead).
     let manifest: String = manifest
         .lines()
-        .filter(|l| !l.starts_with("name = "))
+        .filter(|l| !l.starts_with("name = ") && !l.starts_with("path = "))
         .collect::<Vec<_>>()
         .join("\n");
     sources.push(("Cargo.toml".into(), manifest.into_bytes()));

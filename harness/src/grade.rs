@@ -48,7 +48,12 @@ pub fn run_scenes(
     key: &str,
     options: &CheckOptions,
 ) -> anyhow::Result<Rendered> {
-    let work_dir = workspace.kata().join("run").join(key);
+    // One folder per process, so that two graders of the same folder (a test suite, a batch)
+    // never clear each other's outputs.
+    let work_dir = workspace
+        .kata()
+        .join("run")
+        .join(format!("{key}-{}", std::process::id()));
     let request = Request {
         protocol: PROTOCOL_VERSION,
         exercise: exercise.id.clone(),
@@ -74,6 +79,8 @@ pub fn run_scenes(
         .iter()
         .map(|scene| scene_image(scene, &run, submission))
         .collect();
+    // Everything needed is read; a leftover folder would only take space.
+    let _ = std::fs::remove_dir_all(&work_dir);
     Ok(Rendered {
         adapter,
         images,
@@ -464,14 +471,12 @@ fn grade_scenes(
     expected: &[RgbaImage],
     out_dir: &std::path::Path,
 ) -> anyhow::Result<Vec<CheckResult>> {
-    if out_dir.exists() {
-        std::fs::remove_dir_all(out_dir)?;
-    }
     let first = images.first().and_then(|i| i.as_ref().ok());
     let mut checks = Vec::new();
     for (i, scene) in exercise.scenes.iter().enumerate() {
         let actual = match &images[i] {
             Err(check) => {
+                remove_artifacts(out_dir, &scene.name);
                 checks.push((**check).clone());
                 continue;
             }
@@ -497,13 +502,25 @@ fn grade_scenes(
                 picture::grade(check, actual, &expected[i], &ctx)
             }
         };
-        if !check.passed {
+        if check.passed {
+            remove_artifacts(out_dir, &scene.name);
+        } else {
             check.artifacts =
                 write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
         }
         checks.push(check);
     }
     Ok(checks)
+}
+
+/// The artifact kinds, in the order feedback lists them.
+const ARTIFACT_KINDS: [&str; 3] = ["actual", "expected", "difference"];
+
+/// Removes a passing scene's images from an earlier failing run, so none are stale.
+fn remove_artifacts(out_dir: &std::path::Path, scene: &str) {
+    for kind in ARTIFACT_KINDS {
+        let _ = std::fs::remove_file(out_dir.join(format!("{scene}-{kind}.png")));
+    }
 }
 
 fn write_artifacts(
@@ -514,13 +531,13 @@ fn write_artifacts(
     expected: &RgbaImage,
 ) -> anyhow::Result<Vec<Artifact>> {
     let mut artifacts = Vec::new();
-    for (kind, image) in [
-        ("actual", actual.clone()),
-        ("expected", expected.clone()),
-        ("difference", images::difference(actual, expected)),
-    ] {
+    let difference = images::difference(actual, expected);
+    for (kind, image) in ARTIFACT_KINDS
+        .into_iter()
+        .zip([actual, expected, &difference])
+    {
         let path = out_dir.join(format!("{scene}-{kind}.png"));
-        images::write_png(&path, &image)?;
+        images::write_png(&path, image)?;
         artifacts.push(Artifact {
             kind: kind.to_string(),
             path: workspace.display(&path),

@@ -37,12 +37,16 @@ pub fn png_bytes(image: &RgbaImage) -> anyhow::Result<Vec<u8>> {
     Ok(out)
 }
 
-/// Writes an image as PNG, creating folders as needed.
+/// Writes an image as PNG, creating folders as needed. The file appears whole or not at all
+/// (written beside it, then renamed), so a concurrent reader never sees half an image.
 pub fn write_png(path: &Path, image: &RgbaImage) -> anyhow::Result<()> {
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent)?;
     }
-    std::fs::write(path, png_bytes(image)?).with_context(|| format!("writing {}", path.display()))
+    let partial = path.with_extension(format!("{}.partial", std::process::id()));
+    std::fs::write(&partial, png_bytes(image)?)
+        .with_context(|| format!("writing {}", partial.display()))?;
+    std::fs::rename(&partial, path).with_context(|| format!("writing {}", path.display()))
 }
 
 /// The difference image: the largest channel difference per pixel, amplified 4x so that a

@@ -45,7 +45,8 @@ pub struct RunOutcome {
     pub output_dir: PathBuf,
 }
 
-/// Runs `binary` on `request` inside `work_dir` (emptied first), killing it after `timeout`.
+/// Runs `binary` on `request` inside `work_dir` (emptied first; the caller removes it after
+/// reading the outputs), killing it after `timeout`.
 pub fn run(
     binary: &Path,
     request: &Request,

@@ -1,7 +1,7 @@
 //! The course as shipped: every solution scores full marks, every stub fails and says what is
 //! missing.
 
-use crate::support::{check, harness};
+use crate::support::{check, harness, harness_with_env};
 
 const EXERCISES: [&str; 3] = ["ex1", "ex2", "ex3"];
 
@@ -102,4 +102,42 @@ fn compare_prints_canonical_ssim() {
     let run = harness(&["compare", path, path, "--format", "json"]);
     assert_eq!(run.code(), 0, "{}", run.explain());
     assert_eq!(run.json()["ssim"], 1.0);
+}
+
+#[test]
+fn check_all_grades_every_solution_in_course_order() {
+    let run = harness(&["check", "--all", "--solution", "--format", "json", "-q"]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    let ids: Vec<String> = run
+        .json()
+        .as_array()
+        .expect("an array of reports")
+        .iter()
+        .map(|r| r["exercise"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(ids, EXERCISES);
+}
+
+#[test]
+fn no_vulkan_adapter_names_the_package_to_install() {
+    // An ICD list naming no driver: the Vulkan loader then finds no adapter at all.
+    let env = [
+        ("VK_DRIVER_FILES", "/nonexistent/icd.json"),
+        ("VK_ICD_FILENAMES", "/nonexistent/icd.json"),
+    ];
+    for format in ["text", "json"] {
+        let run = harness_with_env(
+            &["check", "ex1", "--solution", "--format", format, "-q"],
+            &env,
+        );
+        assert_eq!(run.code(), 2, "{}", run.explain());
+        let stderr = String::from_utf8_lossy(&run.output.stderr).into_owned();
+        assert!(stderr.contains("mesa-vulkan-drivers"), "{}", run.explain());
+        if format == "json" {
+            assert!(run.json()["error"]
+                .as_str()
+                .unwrap()
+                .contains("mesa-vulkan-drivers"));
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! passing when it is a correct-but-different solution. The harness builds each one from a
 //! folder outside the workspace.
 
-use crate::support::{check, fixtures, harness, materialise};
+use crate::support::{check, fixtures, harness, listing, materialise};
 
 fn run_fixtures(exercise: &str) {
     let names = fixtures(exercise);
@@ -10,6 +10,7 @@ fn run_fixtures(exercise: &str) {
     let mut failures = Vec::new();
     for name in &names {
         let (dir, fixture) = materialise(exercise, name);
+        let before = listing(&dir);
         let run = harness(&[
             "check",
             exercise,
@@ -22,6 +23,9 @@ fn run_fixtures(exercise: &str) {
         let report = run.json();
         let expect = &fixture.expect;
         let mut problems = Vec::new();
+        if listing(&dir) != before {
+            problems.push("the harness changed files in the submission folder".to_string());
+        }
         if report["passed"] != expect.passed {
             problems.push(format!(
                 "passed is {}, expected {}",

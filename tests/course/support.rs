@@ -71,9 +71,16 @@ impl Run {
         String::from_utf8_lossy(&self.output.stdout).into_owned()
     }
 
+    /// stdout as JSON. A report (an object with `checks`) must also deserialise into the
+    /// harness's own `GradeReport`: the documented schema is the type.
     pub fn json(&self) -> serde_json::Value {
-        serde_json::from_slice(&self.output.stdout)
-            .unwrap_or_else(|e| panic!("{}\nstdout is not JSON: {e}", self.explain()))
+        let value: serde_json::Value = serde_json::from_slice(&self.output.stdout)
+            .unwrap_or_else(|e| panic!("{}\nstdout is not JSON: {e}", self.explain()));
+        if value.get("checks").is_some() {
+            serde_json::from_value::<harness::report::GradeReport>(value.clone())
+                .unwrap_or_else(|e| panic!("{}\nnot a GradeReport: {e}", self.explain()));
+        }
+        value
     }
 
     /// Everything needed to investigate a failure: the command, its status and its output.
@@ -90,10 +97,16 @@ impl Run {
 
 /// Runs the harness binary with `args`.
 pub fn harness(args: &[&str]) -> Run {
+    harness_with_env(args, &[])
+}
+
+/// Runs the harness binary with `args` and extra environment variables.
+pub fn harness_with_env(args: &[&str], env: &[(&str, &str)]) -> Run {
     let output = Command::new(env!("CARGO_BIN_EXE_harness"))
         .args(args)
         .env("NO_COLOR", "1")
         .env_remove("KATA_ADAPTER")
+        .envs(env.iter().copied())
         .output()
         .expect("the harness binary runs");
     Run {
@@ -164,6 +177,19 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
         std::fs::write(&path, text.replacen(&edit.find, &edit.replace, 1)).unwrap();
     }
     (dir, fixture)
+}
+
+/// Every file under `dir` with its size and modification time, to prove a run changed nothing.
+pub fn listing(dir: &Path) -> Vec<(PathBuf, u64, std::time::SystemTime)> {
+    let mut files: Vec<_> = walk(dir)
+        .into_iter()
+        .map(|p| {
+            let meta = std::fs::metadata(&p).unwrap();
+            (p, meta.len(), meta.modified().unwrap())
+        })
+        .collect();
+    files.sort();
+    files
 }
 
 fn walk(dir: &Path) -> Vec<PathBuf> {
