@@ -76,7 +76,7 @@ pub fn build(
         let first = if binary.exists() {
             ""
         } else {
-            " (a first build compiles the framework too: it can take a few minutes)"
+            " (its first build: up to a minute on a new machine)"
         };
         eprintln!("Building {}{first}…", submission.display);
     }
