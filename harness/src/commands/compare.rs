@@ -1,26 +1,31 @@
 //! `compare A.png B.png`: the grader's image metric on any two images, for instructors.
 
 use super::{harness_failure, PASSED};
+use crate::compare::picture::graded_ssim;
 use crate::metric::ssim::ssim_rgb;
 use crate::render::Format;
 use anyhow::Context;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Prints canonical SSIM between two images (and image-compare's score beside it).
+/// Prints canonical SSIM between two images: over the drawn area as `check` grades (B taken as
+/// the reference), over the whole image, and image-compare's score beside them.
 pub fn run(a: &Path, b: &Path, format: Format) -> ExitCode {
     match measure(a, b) {
         Ok(value) => {
             match format {
                 Format::Json => println!("{}", serde_json::to_string_pretty(&value).expect("json")),
                 Format::Text => {
+                    let v = |k: &str| value[k].as_f64().unwrap_or(f64::NAN);
                     println!(
-                        "SSIM {:.6} (lowest channel; red {:.6}, green {:.6}, blue {:.6})",
-                        value["ssim"].as_f64().unwrap_or(f64::NAN),
-                        value["ssim_red"].as_f64().unwrap_or(f64::NAN),
-                        value["ssim_green"].as_f64().unwrap_or(f64::NAN),
-                        value["ssim_blue"].as_f64().unwrap_or(f64::NAN),
+                        "SSIM {:.6} over the drawn area, as the grader scores (lowest channel; red \
+                         {:.6}, green {:.6}, blue {:.6}); B's corner colour is the background",
+                        v("ssim"),
+                        v("ssim_red"),
+                        v("ssim_green"),
+                        v("ssim_blue"),
                     );
+                    println!("SSIM {:.6} over the whole image", v("ssim_whole_image"));
                     println!(
                         "image-compare 0.5 RGB hybrid score {:.6} (not canonical SSIM; shown for comparison only)",
                         value["image_compare_hybrid"].as_f64().unwrap_or(f64::NAN)
@@ -40,7 +45,8 @@ fn measure(a: &Path, b: &Path) -> anyhow::Result<serde_json::Value> {
             .to_rgba8())
     };
     let (ia, ib) = (load(a)?, load(b)?);
-    let score = ssim_rgb(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let score = graded_ssim(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let whole = ssim_rgb(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
     let hybrid = image_compare::rgb_hybrid_compare(
         &image::DynamicImage::ImageRgba8(ia).to_rgb8(),
         &image::DynamicImage::ImageRgba8(ib).to_rgb8(),
@@ -54,6 +60,7 @@ fn measure(a: &Path, b: &Path) -> anyhow::Result<serde_json::Value> {
         "ssim_red": score.red,
         "ssim_green": score.green,
         "ssim_blue": score.blue,
+        "ssim_whole_image": whole.score(),
         "image_compare_hybrid": hybrid,
     }))
 }
