@@ -11,7 +11,7 @@ fn run_fixtures(exercise: &str) {
     for name in &names {
         let (dir, fixture) = materialise(exercise, name);
         let before = listing(&dir);
-        let run = harness(&[
+        let mut args = vec![
             "check",
             exercise,
             "--submission",
@@ -19,7 +19,9 @@ fn run_fixtures(exercise: &str) {
             "--format",
             "json",
             "-q",
-        ]);
+        ];
+        args.extend(fixture.args.iter().map(String::as_str));
+        let run = harness(&args);
         let report = run.json();
         let expect = &fixture.expect;
         let mut problems = Vec::new();

@@ -4,6 +4,7 @@
 //! A fixture is a folder `tests/fixtures/EX/NAME/` with a `fixture.toml`:
 //! ```toml
 //! base = "solution"            # start from solutions/EX (or "stub": exercises/EX)
+//! args = ["--timeout", "3"]    # optional extra arguments for `check`
 //! [[edit]]                     # exact text replacements; the test fails if `find` is absent,
 //! file = "shader.wgsl"         # so a fixture cannot silently stop testing anything
 //! find = "in.color, 1.0"
@@ -31,6 +32,9 @@ pub fn root() -> PathBuf {
 #[serde(deny_unknown_fields)]
 pub struct Fixture {
     pub base: String,
+    /// Extra arguments for `check`, e.g. a short `--timeout`.
+    #[serde(default)]
+    pub args: Vec<String>,
     #[serde(default)]
     pub edit: Vec<Edit>,
     pub expect: Expect,
