@@ -55,7 +55,19 @@ pub fn build(
     let key = stage_key(exercise_id, &submission.dir);
     let package = format!("kata-{exercise_id}-{key}");
     let stage = workspace.kata().join("stage").join(&package);
-    let sources = stage_sources(workspace, submission, files, &stage, &package)?;
+    let extra = match src_files(&submission.dir)? {
+        Ok(extra) => extra,
+        Err(too_big) => {
+            return Ok(BuildOutcome {
+                binary: None,
+                diagnostics: vec![too_big],
+                cargo_error: None,
+                duration: Duration::ZERO,
+                cached: false,
+            })
+        }
+    };
+    let sources = stage_sources(workspace, files, extra, &stage, &package)?;
     let cached = workspace.kata().join("bin").join(format!(
         "{exercise_id}-{}",
         content_key(workspace, exercise_id, &sources)?
@@ -247,8 +259,8 @@ pub fn stage_key(exercise_id: &str, dir: &Path) -> String {
 /// unchanged submission stays fresh for cargo and a WGSL-only edit costs no Rust rebuild.
 fn stage_sources(
     workspace: &Workspace,
-    submission: &Submission,
     files: &[SourceFile],
+    extra: StagedSources,
     stage: &Path,
     package: &str,
 ) -> anyhow::Result<StagedSources> {
@@ -258,8 +270,9 @@ fn stage_sources(
     for file in files.iter().filter(|f| f.relative.ends_with(".rs")) {
         wanted.push((stage.join(&file.relative), file.bytes.clone()));
     }
-    // Modules beside main.rs (src/**/*.rs) come along too.
-    for (relative, bytes) in extra_rust_files(&submission.dir)? {
+    // Everything else under src/ comes along too: modules beside main.rs, and files the code
+    // embeds with include_bytes! or include_str!.
+    for (relative, bytes) in extra {
         if !files.iter().any(|f| f.relative == relative) {
             wanted.push((stage.join(relative), bytes));
         }
@@ -298,7 +311,13 @@ fn stage_sources(
     Ok(sources)
 }
 
-fn extra_rust_files(dir: &Path) -> anyhow::Result<Vec<(String, Vec<u8>)>> {
+/// Largest total of the files under a submission's `src/` that the grader stages.
+const MAX_SRC_BYTES: u64 = 16 * 1024 * 1024;
+
+/// The files under `src/`, or a diagnostic when they are too many bytes to stage (the student's
+/// problem, reported as a failed build rather than a harness error).
+fn src_files(dir: &Path) -> anyhow::Result<Result<StagedSources, Diagnostic>> {
+    let mut total = 0u64;
     let mut found = Vec::new();
     let mut pending = vec![dir.join("src")];
     while let Some(folder) = pending.pop() {
@@ -313,7 +332,16 @@ fn extra_rust_files(dir: &Path) -> anyhow::Result<Vec<(String, Vec<u8>)>> {
             let path = entry.path();
             if kind.is_dir() {
                 pending.push(path);
-            } else if kind.is_file() && path.extension().is_some_and(|e| e == "rs") {
+            } else if kind.is_file() {
+                total += entry.metadata().map(|m| m.len()).unwrap_or(0);
+                if total > MAX_SRC_BYTES {
+                    return Ok(Err(Diagnostic::error(format!(
+                        "src/ holds more than {MAX_SRC_BYTES} bytes; the grader builds at most that"
+                    ))
+                    .with_hint(
+                        "remove large files from src/: exercises need only their .rs files",
+                    )));
+                }
                 let relative = path
                     .strip_prefix(dir)
                     .expect("walked from dir")
@@ -323,7 +351,7 @@ fn extra_rust_files(dir: &Path) -> anyhow::Result<Vec<(String, Vec<u8>)>> {
             }
         }
     }
-    Ok(found)
+    Ok(Ok(found))
 }
 
 fn remove_stale(src: &Path, wanted: &[(PathBuf, Vec<u8>)]) -> anyhow::Result<()> {
@@ -431,11 +459,19 @@ fn compiler_message(line: &str, package: &str, submission: &Submission) -> Optio
             "--> src/",
             &format!("--> {}/src/", submission.display.trim_end_matches('/')),
         );
+    let mut hints = Vec::new();
+    if text.contains("couldn't read") && text.contains(".wgsl") {
+        hints.push(
+            "the grader builds only src/: load shaders at run time with gpu.wgsl(\"shader.wgsl\") \
+             instead of include_str!"
+                .to_string(),
+        );
+    }
     let mut diagnostic = Diagnostic {
         severity,
         location: None,
         message: text.clone(),
-        hints: Vec::new(),
+        hints,
         rendered,
         original: Some(text),
     };

@@ -41,6 +41,25 @@ pub struct ExerciseSpec {
     /// The graded situations.
     #[serde(rename = "scene")]
     pub scenes: Vec<SceneSpec>,
+    /// How hidden variants are derived from `--hidden-seed` (see [`crate::hidden`]).
+    pub hidden: HiddenSpec,
+}
+
+/// The rules for an exercise's hidden variants: scenes the student never sees, derived from a
+/// seed, graded against the solution rendered on the fly.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HiddenSpec {
+    /// How many hidden scenes a seed derives.
+    pub count: usize,
+    /// Target sizes to choose from (each a multiple of 64 wide); never a public scene's size, so
+    /// that a copied reference image cannot fit.
+    pub sizes: Vec<(u32, u32)>,
+    /// For animated exercises: the range of times (seconds) to draw from.
+    #[serde(default)]
+    pub times: Option<(f32, f32)>,
+    /// Points per hidden scene.
+    pub points: f64,
 }
 
 /// A WGSL file of an exercise.
@@ -119,6 +138,9 @@ pub struct SceneSpec {
     /// For `ssim`: the pass mark.
     #[serde(default)]
     pub min_ssim: Option<f64>,
+    /// Derived from a hidden seed rather than listed in course.toml.
+    #[serde(skip)]
+    pub hidden: bool,
 }
 
 impl SceneSpec {
@@ -144,6 +166,20 @@ impl Course {
 
     fn validate(&self) -> anyhow::Result<()> {
         for ex in &self.exercises {
+            if ex.scenes.is_empty() {
+                bail!("course.toml: {} has no scene", ex.id);
+            }
+            for &(w, h) in &ex.hidden.sizes {
+                if w == 0 || h == 0 || w % 64 != 0 {
+                    bail!("course.toml: {}: hidden size {w}x{h}: width must be a non-zero multiple of 64", ex.id);
+                }
+                if ex.scenes.iter().any(|s| (s.width, s.height) == (w, h)) {
+                    bail!(
+                        "course.toml: {}: hidden size {w}x{h} is a public scene's size",
+                        ex.id
+                    );
+                }
+            }
             for scene in &ex.scenes {
                 if scene.width == 0 || scene.height == 0 || scene.width % 64 != 0 {
                     bail!(

@@ -8,7 +8,7 @@ use crate::reference::References;
 use crate::report::{Artifact, CheckResult, GradeReport, Timings};
 use crate::submission::{SourceFile, Submission};
 use crate::workspace::Workspace;
-use crate::{images, runner, wgsl};
+use crate::{hidden, images, runner, wgsl};
 use anyhow::bail;
 use headless::protocol::{Request, SceneOutcome, PROTOCOL_VERSION};
 use headless::AdapterChoice;
@@ -24,6 +24,8 @@ pub struct CheckOptions {
     pub timeout: Duration,
     /// No progress lines on stderr.
     pub quiet: bool,
+    /// Also grade the hidden variants this seed derives ([`crate::hidden`]).
+    pub hidden_seed: Option<u64>,
 }
 
 /// A scene's image, or the failed check that says why there is none.
@@ -39,29 +41,33 @@ pub struct Rendered {
     pub duration: Duration,
 }
 
-/// Runs a built submission on every scene of the exercise, in a child process.
+/// Counts runs within this process, for unique run folders.
+static RUNS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Runs a built submission on `scenes` of the exercise, in a child process.
 pub fn run_scenes(
     workspace: &Workspace,
     exercise: &ExerciseSpec,
     submission: &Submission,
     binary: &std::path::Path,
     key: &str,
+    scenes: &[SceneSpec],
     options: &CheckOptions,
 ) -> anyhow::Result<Rendered> {
-    // One folder per process, so that two graders of the same folder (a test suite, a batch)
-    // never clear each other's outputs.
+    // One folder per run, so that two graders of the same folder (a test suite, a batch's
+    // workers) never clear each other's outputs.
+    let run_number = RUNS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let work_dir = workspace
         .kata()
         .join("run")
-        .join(format!("{key}-{}", std::process::id()));
+        .join(format!("{key}-{}-{run_number}", std::process::id()));
     let request = Request {
         protocol: PROTOCOL_VERSION,
         exercise: exercise.id.clone(),
         adapter: options.adapter.clone(),
         shader_dir: submission.dir.clone(),
         output_dir: work_dir.join("out"),
-        scenes: exercise
-            .scenes
+        scenes: scenes
             .iter()
             .map(|s| s.request(exercise.target_format))
             .collect(),
@@ -74,8 +80,7 @@ pub fn run_scenes(
         }
         adapter = response.adapter.clone();
     }
-    let images = exercise
-        .scenes
+    let images = scenes
         .iter()
         .map(|scene| scene_image(scene, &run, submission))
         .collect();
@@ -105,11 +110,17 @@ pub fn check(
     }
     drop(instance);
     // References are checked up front too: a tampered or missing one is no student's fault.
-    let expected: Vec<RgbaImage> = exercise
+    let mut expected: Vec<RgbaImage> = exercise
         .scenes
         .iter()
         .map(|s| references.load(&exercise.id, &s.name))
         .collect::<anyhow::Result<_>>()?;
+    let mut scenes = exercise.scenes.clone();
+    if let Some(seed) = options.hidden_seed {
+        let hidden = hidden::scenes(exercise, seed);
+        expected.extend(hidden::expected(workspace, exercise, &hidden, options)?);
+        scenes.extend(hidden);
+    }
 
     let mut checks = Vec::new();
     let mut timings = Timings::default();
@@ -135,13 +146,16 @@ pub fn check(
     match (build, shaders_ok) {
         (Some(binary), true) => {
             let key = output_label(workspace, exercise, submission);
-            let rendered = run_scenes(workspace, exercise, submission, &binary, &key, options)?;
+            let rendered = run_scenes(
+                workspace, exercise, submission, &binary, &key, &scenes, options,
+            )?;
             timings.run_ms = rendered.duration.as_millis() as u64;
             adapter = rendered.adapter;
             let out_dir = workspace.kata().join("out").join(&key);
             checks.extend(grade_scenes(
                 workspace,
                 exercise,
+                &scenes,
                 &rendered.images,
                 &expected,
                 &out_dir,
@@ -155,7 +169,7 @@ pub fn check(
             } else {
                 "Not run: the Rust code does not build."
             };
-            for scene in &exercise.scenes {
+            for scene in &scenes {
                 checks.push(scene_check(scene).skip(reason));
             }
         }
@@ -321,15 +335,22 @@ fn build_check(outcome: &BuildOutcome) -> CheckResult {
 }
 
 fn scene_check(scene: &SceneSpec) -> CheckResult {
+    let kind = if scene.hidden {
+        "hidden scene"
+    } else {
+        "scene"
+    };
     let title = if scene.time != 0.0 {
         format!(
-            "scene {} ({}x{}, t = {} s)",
+            "{kind} {} ({}x{}, t = {} s)",
             scene.name, scene.width, scene.height, scene.time
         )
     } else {
-        format!("scene {} ({}x{})", scene.name, scene.width, scene.height)
+        format!("{kind} {} ({}x{})", scene.name, scene.width, scene.height)
     };
-    CheckResult::new(format!("scene:{}", scene.name), title, scene.points)
+    let mut check = CheckResult::new(format!("scene:{}", scene.name), title, scene.points);
+    check.hidden = scene.hidden;
+    check
 }
 
 /// Reads one scene's raw output, or the failed check that says why there is none.
@@ -467,13 +488,14 @@ fn submission_location(location: &str, submission: &Submission) -> String {
 fn grade_scenes(
     workspace: &Workspace,
     exercise: &ExerciseSpec,
+    scenes: &[SceneSpec],
     images: &[SceneImage],
     expected: &[RgbaImage],
     out_dir: &std::path::Path,
 ) -> anyhow::Result<Vec<CheckResult>> {
     let first = images.first().and_then(|i| i.as_ref().ok());
     let mut checks = Vec::new();
-    for (i, scene) in exercise.scenes.iter().enumerate() {
+    for (i, scene) in scenes.iter().enumerate() {
         let actual = match &images[i] {
             Err(check) => {
                 remove_artifacts(out_dir, &scene.name);
@@ -488,7 +510,9 @@ fn grade_scenes(
                 colour::grade(check, actual, &expected[i], scene.tolerance.unwrap_or(2))
             }
             CompareMode::Ssim => {
-                let first_scene = match (i, first, exercise.animated) {
+                // Only a scene of the first one's size can be compared with it.
+                let same_size = (scene.width, scene.height) == (scenes[0].width, scenes[0].height);
+                let first_scene = match (i, first, exercise.animated && same_size) {
                     (1.., Some(first), true) => {
                         Some((exercise.scenes[0].name.as_str(), first, &expected[0]))
                     }

@@ -9,6 +9,7 @@ pub mod compare;
 pub mod course;
 pub mod diagnostic;
 pub mod grade;
+pub mod hidden;
 pub mod images;
 pub mod metric;
 pub mod progress;

@@ -33,6 +33,10 @@ struct RenderArgs {
     /// No progress lines on stderr.
     #[arg(long, short)]
     quiet: bool,
+    /// Also grade hidden variants derived from this seed (other sizes and times), against the
+    /// solution rendered on the fly.
+    #[arg(long, env = harness::hidden::SEED_ENV, value_name = "S")]
+    hidden_seed: Option<u64>,
 }
 
 impl RenderArgs {
@@ -41,6 +45,7 @@ impl RenderArgs {
             adapter: AdapterChoice::parse(&self.adapter),
             timeout: Duration::from_secs(self.timeout),
             quiet: self.quiet,
+            hidden_seed: self.hidden_seed,
         }
     }
 }
@@ -90,6 +95,29 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A panic in the harness is a bug, but it must still end in a report and exit code 2, never
+    // in a bare backtrace that CI would misread.
+    let json = std::env::args().any(|a| a == "json" || a == "--format=json");
+    match std::panic::catch_unwind(run) {
+        Ok(code) => code,
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            commands::harness_failure(
+                &anyhow::anyhow!(
+                    "the harness crashed ({what}); this is a bug in the grader, not in the \
+                     submission: please report it with the command you ran"
+                ),
+                json,
+            )
+        }
+    }
+}
+
+fn run() -> ExitCode {
     // Mesa's device-select layer prints two harmless warnings when XDG_RUNTIME_DIR is unset
     // (CI, containers); the harness opens Vulkan itself to check for an adapter.
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {

@@ -56,6 +56,10 @@ pub struct CheckResult {
     pub metrics: Vec<Metric>,
     /// Images written for this check.
     pub artifacts: Vec<Artifact>,
+    /// A hidden-variant check (`--hidden-seed`): the student never saw its scene. Formats that
+    /// know visibility show it only after the deadline.
+    #[serde(default)]
+    pub hidden: bool,
 }
 
 /// A named measurement attached to a check.
@@ -83,6 +87,7 @@ impl CheckResult {
             diagnostics: Vec::new(),
             metrics: Vec::new(),
             artifacts: Vec::new(),
+            hidden: false,
         }
     }
 

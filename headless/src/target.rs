@@ -18,7 +18,7 @@ pub struct Target {
 
 impl Target {
     /// Creates a target of the given size and format, usable as a render attachment, a copy
-    /// source and a storage-free sampled texture (for post-processing exercises).
+    /// source and destination (readback, blits) and a sampled texture (post-processing).
     pub fn new(device: &wgpu::Device, width: u32, height: u32, format: TargetFormat) -> Target {
         let format = format.to_wgpu();
         let texture = device.create_texture(&wgpu::TextureDescriptor {
@@ -34,6 +34,7 @@ impl Target {
             format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST
                 | wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats: &[],
         });

@@ -60,6 +60,13 @@ fn run_fixtures(exercise: &str) {
                 }
             }
         }
+        if expect.public_passes {
+            for c in report["checks"].as_array().unwrap() {
+                if c["hidden"] == false && c["passed"] != true {
+                    problems.push(format!("public check {} failed", c["name"]));
+                }
+            }
+        }
         if !problems.is_empty() {
             failures.push(format!(
                 "{exercise}/{name}: {}\n{}",

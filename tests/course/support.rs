@@ -5,6 +5,7 @@
 //! ```toml
 //! base = "solution"            # start from solutions/EX (or "stub": exercises/EX)
 //! args = ["--timeout", "3"]    # optional extra arguments for `check`
+//! embed_references = true      # optional: reference/EX/*.png as src/SCENE.rgba, for cheats
 //! [[edit]]                     # exact text replacements; the test fails if `find` is absent,
 //! file = "shader.wgsl"         # so a fixture cannot silently stop testing anything
 //! find = "in.color, 1.0"
@@ -35,6 +36,10 @@ pub struct Fixture {
     /// Extra arguments for `check`, e.g. a short `--timeout`.
     #[serde(default)]
     pub args: Vec<String>,
+    /// Write each committed reference of the exercise into `src/SCENE.rgba` (raw RGBA8), for
+    /// fixtures that cheat by copying them.
+    #[serde(default)]
+    pub embed_references: bool,
     #[serde(default)]
     pub edit: Vec<Edit>,
     pub expect: Expect,
@@ -52,6 +57,9 @@ pub struct Edit {
 #[serde(deny_unknown_fields)]
 pub struct Expect {
     pub passed: bool,
+    /// With a hidden seed: the public scenes' checks must all pass (a cheat passes them).
+    #[serde(default)]
+    pub public_passes: bool,
     /// The check that must fail (when `passed` is false).
     pub check: Option<String>,
     /// The diagnosis that check must carry.
@@ -167,6 +175,17 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
             let dest = dir.join(relative);
             std::fs::create_dir_all(dest.parent().unwrap()).unwrap();
             std::fs::copy(&entry, dest).unwrap();
+        }
+    }
+    if fixture.embed_references {
+        for entry in std::fs::read_dir(root().join("reference").join(exercise))
+            .unwrap()
+            .flatten()
+        {
+            let path = entry.path();
+            let image = image::open(&path).unwrap().to_rgba8();
+            let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+            std::fs::write(dir.join("src").join(format!("{stem}.rgba")), image.as_raw()).unwrap();
         }
     }
     for edit in &fixture.edit {

@@ -57,8 +57,15 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
             bail!("cannot bless {id}: the solution does not build:\n{first}");
         };
         let key = grade::output_label(&workspace, exercise, &submission);
-        let rendered =
-            grade::run_scenes(&workspace, exercise, &submission, &binary, &key, options)?;
+        let rendered = grade::run_scenes(
+            &workspace,
+            exercise,
+            &submission,
+            &binary,
+            &key,
+            &exercise.scenes,
+            options,
+        )?;
         let adapter = rendered
             .adapter
             .context("the solution's run reported no adapter")?;

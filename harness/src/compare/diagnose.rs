@@ -119,6 +119,11 @@ impl Mask {
     /// Pixels drawn in either mask, grown by `radius` pixels in every direction (a square):
     /// the region whose SSIM is graded.
     pub fn union_grown(&self, other: &Mask, radius: u32) -> Vec<bool> {
+        assert_eq!(
+            (self.width, self.height),
+            (other.width, other.height),
+            "masks of one size"
+        );
         let (w, h) = (self.width as i64, self.height as i64);
         let either: Vec<bool> = self
             .bits
@@ -145,8 +150,12 @@ impl Mask {
         grown
     }
 
-    /// Intersection over union with another mask of the same size (1.0 when both are empty).
+    /// Intersection over union with another mask of the same size (1.0 when both are empty,
+    /// 0.0 for masks of different sizes).
     pub fn iou(&self, other: &Mask) -> f64 {
+        if (self.width, self.height) != (other.width, other.height) {
+            return 0.0;
+        }
         let (mut both, mut either) = (0usize, 0usize);
         for (a, b) in self.bits.iter().zip(&other.bits) {
             both += (*a && *b) as usize;

@@ -28,6 +28,12 @@ const REGION_GROWTH: u32 = 5;
 /// The graded score: canonical SSIM per channel over the region drawn in either image (see
 /// [`crate::metric::region`]), against the background the reference shows at its corner.
 pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsim, SsimError> {
+    if actual.dimensions() != expected.dimensions() {
+        return Err(SsimError::SizeMismatch {
+            a: actual.dimensions(),
+            b: expected.dimensions(),
+        });
+    }
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
     let region = Mask::drawn(actual, background)

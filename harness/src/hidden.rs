@@ -1,0 +1,155 @@
+//! Hidden variants: scenes derived from a seed that the student has never seen, graded against
+//! the solution rendered on the fly. A submission that copies the committed reference images
+//! or hard-codes the public frames passes the public scenes and fails these.
+//!
+//! The seed comes from `--hidden-seed S` or `KATA_HIDDEN_SEED`; the same seed always derives
+//! the same scenes, so a class graded in several CI jobs is graded alike.
+
+use crate::cargo_build;
+use crate::course::{ExerciseSpec, SceneSpec};
+use crate::grade::{self, CheckOptions};
+use crate::submission::Submission;
+use crate::workspace::Workspace;
+use anyhow::{bail, Context};
+use image::RgbaImage;
+
+/// The environment variable CI sets instead of passing `--hidden-seed`.
+pub const SEED_ENV: &str = "KATA_HIDDEN_SEED";
+
+/// SplitMix64: tiny, well-mixed and stable across platforms and Rust versions (a library RNG
+/// might change its stream between versions, which would change every hidden scene).
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A value in `0..n`.
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+
+    /// A value in `lo..hi`, rounded to 0.01 s so that the report shows it exactly.
+    fn time_in(&mut self, (lo, hi): (f32, f32)) -> f32 {
+        let unit = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        ((lo as f64 + unit * (hi - lo) as f64) * 100.0).round() as f32 / 100.0
+    }
+}
+
+/// The hidden scenes a seed derives for an exercise: sizes (and times) from its `[hidden]` rules,
+/// comparison settings from its first scene.
+pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
+    let rules = &exercise.hidden;
+    // Mix the exercise id in, so one seed gives each exercise its own variants.
+    let mut rng = SplitMix64(
+        exercise
+            .id
+            .bytes()
+            .fold(seed, |h, b| h.rotate_left(8) ^ b as u64),
+    );
+    let template = &exercise.scenes[0];
+    let mut sizes = rules.sizes.clone();
+    (1..=rules.count)
+        .map(|i| {
+            // Draw sizes without repeats while there are any left.
+            let (width, height) = if sizes.is_empty() {
+                rules.sizes[rng.below(rules.sizes.len())]
+            } else {
+                sizes.remove(rng.below(sizes.len()))
+            };
+            let time = match (exercise.animated, rules.times) {
+                (true, Some(range)) => rng.time_in(range),
+                _ => template.time,
+            };
+            SceneSpec {
+                name: format!("hidden-{i}"),
+                width,
+                height,
+                time,
+                points: rules.points,
+                compare: template.compare,
+                tolerance: template.tolerance,
+                min_ssim: template.min_ssim,
+                hidden: true,
+            }
+        })
+        .collect()
+}
+
+/// Renders the solution on the hidden scenes: their expected images.
+pub fn expected(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    scenes: &[SceneSpec],
+    options: &CheckOptions,
+) -> anyhow::Result<Vec<RgbaImage>> {
+    let solution = Submission::at(workspace, &workspace.solutions().join(&exercise.id));
+    let (files, missing) = solution.read(exercise);
+    if let Some(d) = missing.first() {
+        bail!("hidden variants need the solution: {}", d.message);
+    }
+    let build = cargo_build::build(workspace, &exercise.id, &solution, &files, true)?;
+    let binary = build.binary.with_context(|| {
+        format!(
+            "hidden variants need the solution, and solutions/{} does not build",
+            exercise.id
+        )
+    })?;
+    let key = grade::output_label(workspace, exercise, &solution);
+    let rendered = grade::run_scenes(
+        workspace, exercise, &solution, &binary, &key, scenes, options,
+    )?;
+    scenes
+        .iter()
+        .zip(rendered.images)
+        .map(|(scene, image)| {
+            image.map_err(|check| {
+                anyhow::anyhow!(
+                    "the solution failed hidden scene {} ({}x{}): {}",
+                    scene.name,
+                    scene.width,
+                    scene.height,
+                    check.message
+                )
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::course::Course;
+
+    #[test]
+    fn a_seed_always_derives_the_same_scenes_and_seeds_differ() {
+        let course = Course::load().unwrap();
+        let ex3 = course.exercise("ex3").unwrap();
+        let a = scenes(ex3, 7);
+        let b = scenes(ex3, 7);
+        let c = scenes(ex3, 8);
+        let key = |s: &[SceneSpec]| -> Vec<(u32, u32, u32)> {
+            s.iter()
+                .map(|s| (s.width, s.height, s.time.to_bits()))
+                .collect()
+        };
+        assert_eq!(key(&a), key(&b));
+        assert_ne!(key(&a), key(&c));
+        assert_eq!(a.len(), ex3.hidden.count);
+        for scene in &a {
+            assert!(scene.hidden);
+            assert!((0.2..9.0).contains(&scene.time), "{}", scene.time);
+            assert!(
+                !ex3.scenes
+                    .iter()
+                    .any(|p| (p.width, p.height) == (scene.width, scene.height)),
+                "a hidden scene must not have a public size"
+            );
+        }
+    }
+}
