@@ -118,7 +118,9 @@ pub fn check(
     let mut scenes = exercise.scenes.clone();
     if let Some(seed) = options.hidden_seed {
         let hidden = hidden::scenes(exercise, seed);
-        expected.extend(hidden::expected(workspace, exercise, &hidden, options)?);
+        expected.extend(hidden::expected(
+            workspace, exercise, seed, &hidden, options,
+        )?);
         scenes.extend(hidden);
     }
 

@@ -12,6 +12,8 @@ use crate::submission::Submission;
 use crate::workspace::Workspace;
 use anyhow::{bail, Context};
 use image::RgbaImage;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// The environment variable CI sets instead of passing `--hidden-seed`.
 pub const SEED_ENV: &str = "KATA_HIDDEN_SEED";
@@ -81,8 +83,38 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
         .collect()
 }
 
-/// Renders the solution on the hidden scenes: their expected images.
+/// Expected images already rendered in this process, by exercise, seed and adapter: a batch
+/// renders the solution once, not once per submission.
+type Rendered = HashMap<(String, u64, String), Vec<RgbaImage>>;
+static RENDERED: Mutex<Option<Rendered>> = Mutex::new(None);
+
+/// The expected images of the hidden scenes a seed derives: the solution rendered on them.
 pub fn expected(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    seed: u64,
+    scenes: &[SceneSpec],
+    options: &CheckOptions,
+) -> anyhow::Result<Vec<RgbaImage>> {
+    let key = (exercise.id.clone(), seed, options.adapter.to_string());
+    if let Some(images) = RENDERED
+        .lock()
+        .expect("cache")
+        .get_or_insert_with(HashMap::new)
+        .get(&key)
+    {
+        return Ok(images.clone());
+    }
+    let images = render_solution(workspace, exercise, scenes, options)?;
+    RENDERED
+        .lock()
+        .expect("cache")
+        .get_or_insert_with(HashMap::new)
+        .insert(key, images.clone());
+    Ok(images)
+}
+
+fn render_solution(
     workspace: &Workspace,
     exercise: &ExerciseSpec,
     scenes: &[SceneSpec],

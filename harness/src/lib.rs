@@ -18,6 +18,7 @@ pub mod render;
 pub mod report;
 pub mod runner;
 pub mod submission;
+pub mod summary;
 pub mod wgsl;
 pub mod workspace;
 

@@ -82,6 +82,35 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Grade many submission folders of one exercise (a class): bounded workers, progress, and
+    /// a summary (summary.csv, summary.json, reports/) in --summary.
+    Grade {
+        /// Exercise id, e.g. ex2.
+        exercise: String,
+        /// Submission folders, each laid out like exercises/EX.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Submissions graded at once (default: the machine's cores).
+        #[arg(long, short)]
+        jobs: Option<usize>,
+        /// Grade only part i of n of the (sorted) folders, for a CI matrix.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<commands::batch::Shard>,
+        /// Where the summary goes.
+        #[arg(long, value_name = "DIR", default_value = "target/kata/grade")]
+        summary: PathBuf,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Combine the summary.json files of several shards into one summary.
+    Merge {
+        /// The shards' summary.json files.
+        #[arg(required = true)]
+        summaries: Vec<PathBuf>,
+        /// Where the merged summary goes.
+        #[arg(long, value_name = "DIR", default_value = "target/kata/grade")]
+        summary: PathBuf,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -151,5 +180,22 @@ fn run() -> ExitCode {
         Command::List => commands::list::run(),
         Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
+        Command::Grade {
+            exercise,
+            dirs,
+            jobs,
+            shard,
+            summary,
+            render,
+        } => commands::batch::run(commands::batch::Batch {
+            exercise,
+            dirs,
+            jobs: jobs
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            shard,
+            summary_dir: summary,
+            check: render.options(),
+        }),
+        Command::Merge { summaries, summary } => commands::batch::merge(&summaries, &summary),
     }
 }

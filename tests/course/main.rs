@@ -1,6 +1,7 @@
 //! Integration tests over the whole course: the real harness binary, real cargo builds, real
 //! lavapipe renders. One test binary (ripgrep style); fixtures are described in `support.rs`.
 
+mod batch;
 mod course;
 mod fixtures;
 mod snapshots;

@@ -155,9 +155,12 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
         "stub" => root().join("exercises").join(exercise),
         other => panic!("{name}: unknown base {other}"),
     };
+    // A folder per call: tests run in parallel and may use the same fixture.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = std::env::temp_dir()
         .join("shader-kata-fixtures")
-        .join(format!("{exercise}-{name}"));
+        .join(format!("{exercise}-{name}-{call}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     for file in ["src", "shader.wgsl"] {

@@ -1,6 +1,7 @@
 //! The CLI's subcommands, one module each. Each returns the process exit code it wants:
 //! 0 passed, 1 not passed, 2 the harness itself failed.
 
+pub mod batch;
 pub mod bless;
 pub mod check;
 pub mod compare;
