@@ -126,7 +126,7 @@ enum Command {
 fn main() -> ExitCode {
     // A panic in the harness is a bug, but it must still end in a report and exit code 2, never
     // in a bare backtrace that CI would misread.
-    let json = std::env::args().any(|a| a == "json" || a == "--format=json");
+    let format = format_of_args();
     match std::panic::catch_unwind(run) {
         Ok(code) => code,
         Err(payload) => {
@@ -140,10 +140,26 @@ fn main() -> ExitCode {
                     "the harness crashed ({what}); this is a bug in the grader, not in the \
                      submission: please report it with the command you ran"
                 ),
-                json,
+                format,
             )
         }
     }
+}
+
+/// The `--format` of the command line, read without clap (for reporting a crash in it).
+fn format_of_args() -> Format {
+    let args: Vec<String> = std::env::args().collect();
+    let value = args
+        .iter()
+        .position(|a| a == "--format")
+        .and_then(|i| args.get(i + 1).cloned())
+        .or_else(|| {
+            args.iter()
+                .find_map(|a| a.strip_prefix("--format=").map(str::to_string))
+        });
+    value
+        .and_then(|v| <Format as clap::ValueEnum>::from_str(&v, true).ok())
+        .unwrap_or(Format::Text)
 }
 
 fn run() -> ExitCode {
@@ -165,7 +181,7 @@ fn run() -> ExitCode {
             let exercises = if all {
                 match harness::course::Course::load() {
                     Ok(c) => c.exercises.iter().map(|e| e.id.clone()).collect(),
-                    Err(e) => return commands::harness_failure(&e, format == Format::Json),
+                    Err(e) => return commands::harness_failure(&e, format),
                 }
             } else {
                 vec![exercise.expect("clap requires it")]

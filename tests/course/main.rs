@@ -2,6 +2,7 @@
 //! lavapipe renders. One test binary (ripgrep style); fixtures are described in `support.rs`.
 
 mod batch;
+mod classroom;
 mod course;
 mod fixtures;
 mod snapshots;

@@ -6,6 +6,7 @@ use super::{harness_failure, HARNESS_FAILED, NOT_PASSED, PASSED};
 use crate::course::Course;
 use crate::grade::{self, CheckOptions};
 use crate::reference::References;
+use crate::render::Format;
 use crate::submission::Submission;
 use crate::summary::{SubmissionRow, Summary, SUMMARY_VERSION};
 use crate::workspace::Workspace;
@@ -94,7 +95,7 @@ pub fn run(batch: Batch) -> ExitCode {
                 ExitCode::from(NOT_PASSED)
             }
         }
-        Err(e) => harness_failure(&e, false),
+        Err(e) => harness_failure(&e, Format::Text),
     }
 }
 
@@ -298,7 +299,7 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> ExitCode {
             );
             ExitCode::from(PASSED)
         }
-        Err(e) => harness_failure(&e, false),
+        Err(e) => harness_failure(&e, Format::Text),
     }
 }
 

@@ -7,6 +7,7 @@ use crate::course::Course;
 use crate::diagnostic::Severity;
 use crate::grade::{self, CheckOptions};
 use crate::reference::{relative_path, BlessChange, References};
+use crate::render::Format;
 use crate::submission::Submission;
 use crate::wgsl;
 use crate::workspace::Workspace;
@@ -17,7 +18,7 @@ use std::process::ExitCode;
 pub fn run(exercises: &[String], options: &CheckOptions) -> ExitCode {
     match bless_all(exercises, options) {
         Ok(()) => ExitCode::from(PASSED),
-        Err(e) => harness_failure(&e, false),
+        Err(e) => harness_failure(&e, Format::Text),
     }
 }
 

@@ -29,7 +29,6 @@ pub fn run(
     format: Format,
     options: &CheckOptions,
 ) -> ExitCode {
-    let json = format == Format::Json;
     match check_all(exercises, source, options) {
         Ok(reports) => {
             print!("{}", render::reports(format, &reports, &Style::detect()));
@@ -39,7 +38,7 @@ pub fn run(
                 ExitCode::from(NOT_PASSED)
             }
         }
-        Err(e) => harness_failure(&e, json),
+        Err(e) => harness_failure(&e, format),
     }
 }
 

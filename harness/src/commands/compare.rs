@@ -14,7 +14,10 @@ pub fn run(a: &Path, b: &Path, format: Format) -> ExitCode {
     match measure(a, b) {
         Ok(value) => {
             match format {
-                Format::Json => println!("{}", serde_json::to_string_pretty(&value).expect("json")),
+                // compare has one machine-readable shape: the CI formats describe grades.
+                Format::Json | Format::Gradescope | Format::Classroom | Format::Junit => {
+                    println!("{}", serde_json::to_string_pretty(&value).expect("json"))
+                }
                 Format::Text => {
                     let v = |k: &str| value[k].as_f64().unwrap_or(f64::NAN);
                     println!(
@@ -34,7 +37,7 @@ pub fn run(a: &Path, b: &Path, format: Format) -> ExitCode {
             }
             ExitCode::from(PASSED)
         }
-        Err(e) => harness_failure(&e, format == Format::Json),
+        Err(e) => harness_failure(&e, format),
     }
 }
 

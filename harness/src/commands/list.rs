@@ -5,6 +5,7 @@ use crate::course::Course;
 use crate::progress::Progress;
 use crate::render::style::Style;
 use crate::render::text::fmt_points;
+use crate::render::Format;
 use crate::workspace::Workspace;
 use std::process::ExitCode;
 
@@ -12,7 +13,7 @@ use std::process::ExitCode;
 pub fn run() -> ExitCode {
     let course = match Course::load() {
         Ok(c) => c,
-        Err(e) => return harness_failure(&e, false),
+        Err(e) => return harness_failure(&e, Format::Text),
     };
     let workspace = Workspace::locate();
     let progress = Progress::load(&workspace.kata());

@@ -7,6 +7,7 @@ pub mod check;
 pub mod compare;
 pub mod list;
 
+use crate::render::Format;
 use std::process::ExitCode;
 
 /// Everything passed.
@@ -16,12 +17,12 @@ pub const NOT_PASSED: u8 = 1;
 /// The harness could not grade (its fault, or the machine's).
 pub const HARNESS_FAILED: u8 = 2;
 
-/// Prints a harness failure in the requested format and returns exit code 2.
-pub fn harness_failure(error: &anyhow::Error, json: bool) -> ExitCode {
+/// Prints a harness failure (on stderr, and on stdout as the format's own error document) and
+/// returns exit code 2.
+pub fn harness_failure(error: &anyhow::Error, format: Format) -> ExitCode {
     let message = format!("{error:#}");
-    if json {
-        let value = serde_json::json!({ "schema_version": crate::report::REPORT_SCHEMA_VERSION, "error": message });
-        println!("{}", serde_json::to_string_pretty(&value).expect("json"));
+    if let Some(document) = crate::render::harness_failure(format, &message) {
+        print!("{document}");
     }
     eprintln!("error: {message}");
     ExitCode::from(HARNESS_FAILED)

@@ -1,5 +1,6 @@
 //! The text format: what a student reads in a terminal.
 
+use super::cap::cap;
 use super::style::Style;
 use crate::report::{CheckResult, GradeReport, Verdict};
 use std::fmt::Write;
@@ -52,51 +53,63 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
         String::new()
     };
     let _ = writeln!(out, "  {mark} {}{points}", check.title);
-    let body = if check.verdict == Verdict::Skipped {
+    // The body is written unindented, capped as every format caps a check's output, then
+    // indented: the cap counts what the student wrote and the tools said, not our indentation.
+    let body = check_body(check, style);
+    for line in cap(body.trim_end_matches('\n')).lines() {
+        let _ = writeln!(out, "      {line}");
+    }
+}
+
+/// Everything under a check's heading, one line per line, without the indentation.
+fn check_body(check: &CheckResult, style: &Style) -> String {
+    let mut body = String::new();
+    let message = if check.verdict == Verdict::Skipped {
         style.dim(&check.message)
     } else {
         check.message.clone()
     };
-    for line in body.lines() {
-        let _ = writeln!(out, "      {line}");
+    for line in message.lines() {
+        let _ = writeln!(body, "{line}");
     }
     if check.passed {
-        return;
+        return body;
     }
     for diagnostic in &check.diagnostics {
         if !diagnostic.rendered.is_empty() {
             for line in diagnostic.rendered.trim_end().lines() {
-                let _ = writeln!(out, "      {line}");
+                let _ = writeln!(body, "{line}");
             }
         } else {
             let at = diagnostic
                 .position()
                 .map(|p| format!("{p}: "))
                 .unwrap_or_default();
-            let _ = writeln!(out, "      {at}{}", diagnostic.message);
+            let _ = writeln!(body, "{at}{}", diagnostic.message);
             if let Some(original) = &diagnostic.original {
                 if original != &diagnostic.message {
                     for line in original.trim_end().lines() {
-                        let _ = writeln!(out, "        {}", style.dim(line));
+                        let _ = writeln!(body, "  {}", style.dim(line));
                     }
                 }
             }
         }
         for hint in &diagnostic.hints {
-            let _ = writeln!(out, "      hint: {hint}");
+            let _ = writeln!(body, "hint: {hint}");
         }
     }
     for hint in &check.hints {
-        let _ = writeln!(out, "      hint: {hint}");
+        let _ = writeln!(body, "hint: {hint}");
     }
     for artifact in &check.artifacts {
         let _ = writeln!(
-            out,
-            "      {:<11} {}",
+            body,
+            "{:<11} {}",
             format!("{}:", artifact.kind),
             style.dim(&artifact.path)
         );
     }
+    body
 }
 
 /// Points without a needless ".0".
@@ -105,5 +118,33 @@ pub fn fmt_points(points: f64) -> String {
         format!("{points:.0}")
     } else {
         format!("{points:.2}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::cap::MAX_CHECK_OUTPUT_CHARS;
+
+    #[test]
+    fn a_long_check_body_is_capped_and_says_so() {
+        let check = CheckResult::new("scene:t1", "scene t1 (256x256)", 10.0)
+            .fail("x".repeat(MAX_CHECK_OUTPUT_CHARS + 5))
+            .hint("cut away");
+        let report = GradeReport::new(
+            "ex3",
+            "Animate",
+            "exercises/ex3".to_string(),
+            None,
+            vec![check],
+            Default::default(),
+        );
+        let text = super::report(&report, &Style::plain());
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[1], "  ✗ scene t1 (256x256) [0/10]");
+        assert_eq!(lines[2].trim_start().len(), MAX_CHECK_OUTPUT_CHARS);
+        // 5 x, the newline and "hint: cut away".
+        assert_eq!(lines[3], "      … output truncated (20 more characters)");
+        assert!(lines[4].starts_with("Score 0/10"), "{text}");
     }
 }
