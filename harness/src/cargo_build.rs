@@ -172,8 +172,12 @@ fn content_key(
     let mut hash = Sha256::new();
     hash.update(env!("CARGO_PKG_VERSION").as_bytes());
     hash.update(exercise_id.as_bytes());
+    // The framework's sources, and the shared shaders it compiles in with include_str!.
     let mut framework = vec![workspace.headless().join("Cargo.toml")];
-    let mut pending = vec![workspace.headless().join("src")];
+    let mut pending = vec![
+        workspace.headless().join("src"),
+        workspace.root.join("shaders"),
+    ];
     while let Some(dir) = pending.pop() {
         for entry in std::fs::read_dir(&dir)?.flatten() {
             let path = entry.path();

@@ -4,8 +4,14 @@ use anyhow::{bail, Context};
 use headless::protocol::{Frame, SceneRequest, TargetFormat};
 use serde::Deserialize;
 
-/// The course file, compiled in so that a submission cannot change what it is graded on.
-const COURSE_TOML: &str = include_str!("../course.toml");
+/// The course files, compiled in so that a submission cannot change what it is graded on:
+/// `course.toml` (the format version) and one file per exercise, in course order.
+const COURSE_TOML: &str = include_str!("../course/course.toml");
+const EXERCISE_FILES: &[(&str, &str)] = &[
+    ("ex1.toml", include_str!("../course/ex1.toml")),
+    ("ex2.toml", include_str!("../course/ex2.toml")),
+    ("ex3.toml", include_str!("../course/ex3.toml")),
+];
 
 /// Every exercise, in course order.
 #[derive(Debug, Clone, Deserialize)]
@@ -138,6 +144,10 @@ pub struct SceneSpec {
     /// For `ssim`: the pass mark.
     #[serde(default)]
     pub min_ssim: Option<f64>,
+    /// Named byte outputs the scene collects from `Exercise::output` and grades as facts
+    /// (see `compare/facts.rs`), e.g. `["checkerboard"]`.
+    #[serde(default)]
+    pub outputs: Vec<String>,
     /// Derived from a hidden seed rather than listed in course.toml.
     #[serde(skip)]
     pub hidden: bool,
@@ -152,6 +162,8 @@ impl SceneSpec {
             height: self.height,
             format,
             frame: Frame { time: self.time },
+            outputs: self.outputs.clone(),
+            simulation: None,
         }
     }
 }
@@ -159,7 +171,12 @@ impl SceneSpec {
 impl Course {
     /// The course compiled into this harness, checked for consistency.
     pub fn load() -> anyhow::Result<Course> {
-        let course: Course = toml::from_str(COURSE_TOML).context("harness/course.toml")?;
+        // The files are concatenated: each holds one `[[exercise]]` table.
+        let mut text = COURSE_TOML.to_string();
+        for (name, body) in EXERCISE_FILES {
+            text.push_str(&format!("\n# --- {name}\n{body}"));
+        }
+        let course: Course = toml::from_str(&text).context("harness/course/*.toml")?;
         course.validate()?;
         Ok(course)
     }

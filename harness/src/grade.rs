@@ -28,8 +28,18 @@ pub struct CheckOptions {
     pub hidden_seed: Option<u64>,
 }
 
-/// A scene's image, or the failed check that says why there is none.
-pub type SceneImage = Result<RgbaImage, Box<CheckResult>>;
+/// What a scene produced: its image and its named byte outputs (Exercise 4's `checkerboard`,
+/// Exercise 5's `stepN` checkpoints).
+#[derive(Debug, Clone)]
+pub struct SceneOutput {
+    /// The target, as rendered.
+    pub image: RgbaImage,
+    /// Named outputs, by name.
+    pub outputs: std::collections::BTreeMap<String, Vec<u8>>,
+}
+
+/// A scene's output, or the failed check that says why there is none.
+pub type SceneImage = Result<SceneOutput, Box<CheckResult>>;
 
 /// What running a built submission produced.
 pub struct Rendered {
@@ -388,7 +398,11 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
             check.diagnostics = gpu_diagnostics(gpu_errors);
             Err(Box::new(check))
         }
-        SceneOutcome::Rendered { file, gpu_errors } => {
+        SceneOutcome::Rendered {
+            file,
+            gpu_errors,
+            outputs,
+        } => {
             if !gpu_errors.is_empty() {
                 let mut check = check
                     .fail(format!(
@@ -402,8 +416,7 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                 check.diagnostics = gpu_diagnostics(gpu_errors);
                 return Err(Box::new(check));
             }
-            // Only a plain file name inside the output folder is accepted.
-            if file.contains('/') || file.contains('\\') || file.starts_with('.') {
+            if !plain_file_name(file) {
                 return Err(Box::new(check.fail(format!(
                     "The runner named an output file outside its folder: {file}."
                 ))));
@@ -416,16 +429,47 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                     ));
                 }
             };
-            match images::from_raw(scene.width, scene.height, bytes) {
-                Ok(image) => Ok(image),
-                Err(e) => Err(Box::new(
-                    check
-                        .fail(format!("The scene's output is malformed: {e}."))
-                        .diagnose("malformed_output"),
-                )),
+            let image = match images::from_raw(scene.width, scene.height, bytes) {
+                Ok(image) => image,
+                Err(e) => {
+                    return Err(Box::new(
+                        check
+                            .fail(format!("The scene's output is malformed: {e}."))
+                            .diagnose("malformed_output"),
+                    ))
+                }
+            };
+            let mut named = std::collections::BTreeMap::new();
+            for output in outputs {
+                if !plain_file_name(&output.file) {
+                    return Err(Box::new(check.fail(format!(
+                        "The runner named an output file outside its folder: {}.",
+                        output.file
+                    ))));
+                }
+                match std::fs::read(run.output_dir.join(&output.file)) {
+                    Ok(bytes) => {
+                        named.insert(output.name.clone(), bytes);
+                    }
+                    Err(e) => {
+                        return Err(Box::new(check.fail(format!(
+                            "The scene's output {} cannot be read: {e}.",
+                            output.file
+                        ))))
+                    }
+                }
             }
+            Ok(SceneOutput {
+                image,
+                outputs: named,
+            })
         }
     }
+}
+
+/// Only a plain file name inside the output folder is accepted from the child.
+fn plain_file_name(file: &str) -> bool {
+    !(file.is_empty() || file.contains('/') || file.contains('\\') || file.starts_with('.'))
 }
 
 fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
@@ -495,17 +539,21 @@ fn grade_scenes(
     expected: &[RgbaImage],
     out_dir: &std::path::Path,
 ) -> anyhow::Result<Vec<CheckResult>> {
-    let first = images.first().and_then(|i| i.as_ref().ok());
+    let first = images
+        .first()
+        .and_then(|i| i.as_ref().ok())
+        .map(|o| &o.image);
     let mut checks = Vec::new();
     for (i, scene) in scenes.iter().enumerate() {
-        let actual = match &images[i] {
+        let produced = match &images[i] {
             Err(check) => {
                 remove_artifacts(out_dir, &scene.name);
                 checks.push((**check).clone());
                 continue;
             }
-            Ok(img) => img,
+            Ok(output) => output,
         };
+        let actual = &produced.image;
         let check = scene_check(scene);
         let mut check = match scene.compare {
             CompareMode::Colour => {
@@ -521,6 +569,7 @@ fn grade_scenes(
                     _ => None,
                 };
                 let ctx = picture::PictureContext {
+                    exercise: &exercise.id,
                     min_ssim: scene.min_ssim.unwrap_or(0.95),
                     animated: exercise.animated,
                     first_scene,
@@ -535,6 +584,15 @@ fn grade_scenes(
                 write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
         }
         checks.push(check);
+        // Named outputs are facts graded on their own (Exercise 4's checkerboard bytes).
+        for name in &scene.outputs {
+            checks.push(crate::compare::facts::grade(
+                exercise,
+                scene,
+                name,
+                produced.outputs.get(name).map(Vec::as_slice),
+            ));
+        }
     }
     Ok(checks)
 }

@@ -77,6 +77,7 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 compare: template.compare,
                 tolerance: template.tolerance,
                 min_ssim: template.min_ssim,
+                outputs: template.outputs.clone(),
                 hidden: true,
             }
         })
@@ -140,7 +141,7 @@ fn render_solution(
         .iter()
         .zip(rendered.images)
         .map(|(scene, image)| {
-            image.map_err(|check| {
+            image.map(|o| o.image).map_err(|check| {
                 anyhow::anyhow!(
                     "the solution failed hidden scene {} ({}x{}): {}",
                     scene.name,

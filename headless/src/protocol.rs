@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Bumped whenever [`Request`] or [`Response`] changes shape.
-pub const PROTOCOL_VERSION: u32 = 1;
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// The environment variable that carries the request file's path to the child.
 pub const REQUEST_ENV: &str = "KATA_REQUEST";
@@ -59,6 +59,31 @@ pub struct SceneRequest {
     pub format: TargetFormat,
     /// What `render` receives.
     pub frame: Frame,
+    /// Named byte outputs to collect from `Exercise::output` after rendering (e.g. Exercise 4's
+    /// `checkerboard`), each written to `SCENE.NAME.bin`.
+    #[serde(default)]
+    pub outputs: Vec<String>,
+    /// For a particle simulation (Exercise 5): what to simulate.
+    #[serde(default)]
+    pub simulation: Option<SimulationRequest>,
+}
+
+/// A particle simulation to run: the initial state, the steps, and when to read it back.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationRequest {
+    /// File (in the output directory) holding the initial particles as raw `Particle`s.
+    pub initial: String,
+    /// How many particles it holds.
+    pub count: u32,
+    /// Seconds per step, the value of the `delta_time` uniform.
+    pub dt: f32,
+    /// Steps to run.
+    pub steps: u32,
+    /// Steps after which the particle buffer is read back to `SCENE.stepN.bin` (ascending;
+    /// the last is normally `steps`).
+    pub checkpoints: Vec<u32>,
+    /// The bonus effects' parameters (zero when the scene lists none).
+    pub effects: crate::particles::Effects,
 }
 
 /// What the harness asks the child to do.
@@ -117,6 +142,9 @@ pub enum SceneOutcome {
         file: String,
         /// wgpu validation errors raised while building or rendering this scene.
         gpu_errors: Vec<String>,
+        /// Named outputs and simulation checkpoints that were written, in request order.
+        #[serde(default)]
+        outputs: Vec<OutputFile>,
     },
     /// The student's `new` or `render` panicked.
     Panicked {
@@ -127,6 +155,15 @@ pub enum SceneOutcome {
         /// wgpu validation errors raised before the panic.
         gpu_errors: Vec<String>,
     },
+}
+
+/// A byte output the child wrote.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OutputFile {
+    /// The output's name (`checkerboard`, `step100`).
+    pub name: String,
+    /// The file, relative to the output directory.
+    pub file: String,
 }
 
 /// One scene's entry in the response.

@@ -1,10 +1,11 @@
 //! The child side of the runner protocol: read the request, render each scene, write raw outputs.
 
+use crate::particles::{read_storage, Particle};
 use crate::protocol::{
-    AdapterReport, Request, Response, SceneOutcome, SceneRequest, SceneResponse, PROTOCOL_VERSION,
-    REQUEST_ENV, RESPONSE_FILE,
+    AdapterReport, OutputFile, Request, Response, SceneOutcome, SceneRequest, SceneResponse,
+    PROTOCOL_VERSION, REQUEST_ENV, RESPONSE_FILE,
 };
-use crate::{Exercise, Gpu, Target};
+use crate::{Exercise, Gpu, Simulation, Target};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::Path;
 use std::process::ExitCode;
@@ -14,11 +15,24 @@ use std::sync::{Arc, Mutex};
 /// panic can be reported with its location.
 static LAST_PANIC: Mutex<Option<(String, Option<String>)>> = Mutex::new(None);
 
+/// What draws one scene into a target: the student's code, run under `catch_unwind`. Returns
+/// the named outputs it wrote besides the image.
+type Drawer = fn(&Gpu, &SceneRequest, &Target, &Path) -> std::io::Result<Vec<OutputFile>>;
+
 /// The `main` of every exercise: `fn main() -> ExitCode { headless::run::<MyExercise>() }`.
 ///
 /// Exit status 0 means the request was followed (whatever the student's code did in each scene);
 /// anything else means the request could not be followed, and the harness reports why.
 pub fn run<E: Exercise>() -> ExitCode {
+    serve(draw_exercise::<E>)
+}
+
+/// The `main` of a particle simulation: `fn main() -> ExitCode { headless::run_simulation::<MySim>() }`.
+pub fn run_simulation<S: Simulation>() -> ExitCode {
+    serve(draw_simulation::<S>)
+}
+
+fn serve(draw: Drawer) -> ExitCode {
     let Some(request_path) = std::env::var_os(REQUEST_ENV) else {
         eprintln!(
             "This is a shader-kata exercise: the grader runs it and renders it offscreen.\n\
@@ -44,7 +58,7 @@ pub fn run<E: Exercise>() -> ExitCode {
         );
         return ExitCode::from(3);
     }
-    match follow::<E>(&request) {
+    match follow(&request, draw) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("runner failed: {e}");
@@ -53,7 +67,7 @@ pub fn run<E: Exercise>() -> ExitCode {
     }
 }
 
-fn follow<E: Exercise>(request: &Request) -> std::io::Result<()> {
+fn follow(request: &Request, draw: Drawer) -> std::io::Result<()> {
     let mut response = Response {
         protocol: PROTOCOL_VERSION,
         adapter: None,
@@ -82,7 +96,7 @@ fn follow<E: Exercise>(request: &Request) -> std::io::Result<()> {
     install_panic_recorder();
 
     for scene in &request.scenes {
-        let outcome = render_scene::<E>(&gpu, scene, &request.output_dir, &gpu_errors)?;
+        let outcome = render_scene(&gpu, scene, &request.output_dir, &gpu_errors, draw)?;
         response.scenes.push(SceneResponse {
             name: scene.name.clone(),
             outcome,
@@ -92,39 +106,120 @@ fn follow<E: Exercise>(request: &Request) -> std::io::Result<()> {
     Ok(())
 }
 
-fn render_scene<E: Exercise>(
+fn render_scene(
     gpu: &Gpu,
     scene: &SceneRequest,
     output_dir: &Path,
     gpu_errors: &Mutex<Vec<String>>,
+    draw: Drawer,
 ) -> std::io::Result<SceneOutcome> {
     let target = Target::new(&gpu.device, scene.width, scene.height, scene.format);
-    let drawn = panic::catch_unwind(AssertUnwindSafe(|| {
-        let mut exercise = E::new(gpu, &target);
-        exercise.render(gpu, &target, &scene.frame);
-    }));
+    let drawn = panic::catch_unwind(AssertUnwindSafe(|| draw(gpu, scene, &target, output_dir)));
     gpu.device.poll(wgpu::Maintain::Wait);
     let errors_so_far =
         || std::mem::take(&mut *gpu_errors.lock().unwrap_or_else(|p| p.into_inner()));
-    if drawn.is_err() {
-        let (message, location) = LAST_PANIC
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .take()
-            .unwrap_or_else(|| ("(no message)".to_string(), None));
-        return Ok(SceneOutcome::Panicked {
-            message,
-            location,
-            gpu_errors: errors_so_far(),
-        });
-    }
+    let outputs = match drawn {
+        Ok(Ok(outputs)) => outputs,
+        Ok(Err(io)) => return Err(io),
+        Err(_) => return Ok(panicked(errors_so_far())),
+    };
     let pixels = target.read_rgba8(&gpu.device, &gpu.queue);
     let file = format!("{}.rgba", scene.name);
     std::fs::write(output_dir.join(&file), pixels)?;
     Ok(SceneOutcome::Rendered {
         file,
         gpu_errors: errors_so_far(),
+        outputs,
     })
+}
+
+/// The outcome of a scene whose code panicked, with what the panic hook recorded.
+fn panicked(gpu_errors: Vec<String>) -> SceneOutcome {
+    let (message, location) = LAST_PANIC
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .take()
+        .unwrap_or_else(|| ("(no message)".to_string(), None));
+    SceneOutcome::Panicked {
+        message,
+        location,
+        gpu_errors,
+    }
+}
+
+/// Writes one named output of a scene and describes it.
+fn write_output(
+    output_dir: &Path,
+    scene: &str,
+    name: &str,
+    bytes: &[u8],
+) -> std::io::Result<OutputFile> {
+    let file = format!("{scene}.{name}.bin");
+    std::fs::write(output_dir.join(&file), bytes)?;
+    Ok(OutputFile {
+        name: name.to_string(),
+        file,
+    })
+}
+
+fn draw_exercise<E: Exercise>(
+    gpu: &Gpu,
+    scene: &SceneRequest,
+    target: &Target,
+    output_dir: &Path,
+) -> std::io::Result<Vec<OutputFile>> {
+    let mut exercise = E::new(gpu, target);
+    exercise.render(gpu, target, &scene.frame);
+    let mut outputs = Vec::new();
+    for name in &scene.outputs {
+        if let Some(bytes) = exercise.output(gpu, name) {
+            outputs.push(write_output(output_dir, &scene.name, name, &bytes)?);
+        }
+    }
+    Ok(outputs)
+}
+
+/// Steps between waits for the GPU, so that a long run never queues unbounded work.
+const STEPS_IN_FLIGHT: u32 = 256;
+
+fn draw_simulation<S: Simulation>(
+    gpu: &Gpu,
+    scene: &SceneRequest,
+    target: &Target,
+    output_dir: &Path,
+) -> std::io::Result<Vec<OutputFile>> {
+    let Some(sim) = &scene.simulation else {
+        return Err(std::io::Error::other(format!(
+            "scene {} asks a simulation exercise for no simulation",
+            scene.name
+        )));
+    };
+    let bytes = std::fs::read(output_dir.join(&sim.initial))?;
+    if bytes.len() != sim.count as usize * std::mem::size_of::<Particle>() {
+        return Err(std::io::Error::other(
+            "the initial particle file has the wrong size",
+        ));
+    }
+    let particles: Vec<Particle> = bytemuck::pod_collect_to_vec(&bytes);
+    let mut simulation = S::new(gpu, target, &particles, &sim.effects);
+    let mut outputs = Vec::new();
+    let size = bytes.len() as u64;
+    for step in 1..=sim.steps {
+        simulation.step(gpu, sim.dt);
+        if sim.checkpoints.contains(&step) {
+            let state = read_storage(&gpu.device, &gpu.queue, simulation.particle_buffer(), size);
+            outputs.push(write_output(
+                output_dir,
+                &scene.name,
+                &format!("step{step}"),
+                &state,
+            )?);
+        } else if step % STEPS_IN_FLIGHT == 0 {
+            gpu.device.poll(wgpu::Maintain::Wait);
+        }
+    }
+    simulation.render(gpu, target);
+    Ok(outputs)
 }
 
 /// Keeps the default panic output (the harness captures stderr) and also records the panic's

@@ -71,7 +71,7 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
             .adapter
             .context("the solution's run reported no adapter")?;
         for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
-            let image = image.map_err(|check| {
+            let image = image.map(|o| o.image).map_err(|check| {
                 anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
             })?;
             let change = references.bless(id, &scene.name, &image, &adapter)?;

@@ -2,7 +2,9 @@
 
 pub mod colour;
 pub mod diagnose;
+pub mod facts;
 pub mod picture;
+pub mod texture;
 
 use image::{Rgba, RgbaImage};
 

@@ -13,6 +13,8 @@ const SAME_SHAPE_IOU: f64 = 0.9;
 
 /// What the picture check knows beyond the two images.
 pub struct PictureContext<'a> {
+    /// The exercise id, for the diagnoses that only one exercise has (see `texture.rs`).
+    pub exercise: &'a str,
     /// The pass mark.
     pub min_ssim: f64,
     /// The exercise animates with time (a mirrored shape then means a reversed rotation).
@@ -127,6 +129,12 @@ fn explain(
             ))
             .diagnose("uniform")
             .hint("Check the clear colour of the render pass and that the draw call runs.");
+    }
+    if let Some((code, why, hint)) = super::texture::diagnose(ctx.exercise, actual, expected) {
+        return check
+            .fail(format!("{headline} {why}"))
+            .diagnose(code)
+            .hint(hint);
     }
     for p in PERMUTATIONS {
         let permuted = p.apply_image(actual);

@@ -1,0 +1,110 @@
+//! Exercise 5's particles as both sides see them, and the framework's readback of a storage
+//! buffer.
+
+use bytemuck::{Pod, Zeroable};
+use serde::{Deserialize, Serialize};
+
+/// One particle, laid out as the course's WGSL `struct Particle { position: vec2<f32>,
+/// velocity: vec2<f32> }` (16 bytes, no padding).
+#[repr(C)]
+#[derive(Debug, Copy, Clone, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
+pub struct Particle {
+    /// Position in clip space; the walls are at -1 and 1.
+    pub position: [f32; 2],
+    /// Velocity in clip-space units per second.
+    pub velocity: [f32; 2],
+}
+
+/// The bonus effects' parameters, bound as a uniform at `@group(0) @binding(2)` for the scenes
+/// that list them (zero when a scene does not). Laid out as WGSL
+/// `struct Effects { gravity: f32, drag: f32, attractor: vec2<f32>, attractor_strength: f32 }`
+/// padded to 32 bytes.
+#[repr(C)]
+#[derive(Debug, Copy, Clone, Default, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
+pub struct Effects {
+    /// Downward acceleration (the course's challenge uses 9.8).
+    pub gravity: f32,
+    /// Fraction of velocity lost per second.
+    pub drag: f32,
+    /// Where the attractor stands (the mouse of the course's challenge).
+    pub attractor: [f32; 2],
+    /// Its pull, in units per second squared at distance 1.
+    pub attractor_strength: f32,
+    /// Padding to the uniform's 16-byte alignment.
+    pub _pad: [f32; 3],
+}
+
+const COPY_STORAGE_WGSL: &str = include_str!("../../shaders/copy_storage.wgsl");
+
+/// Workgroup size of the copy shader.
+const COPY_GROUP: u32 = 256;
+
+/// Reads `bytes` bytes of a STORAGE buffer back to the CPU through a compute copy, so the buffer
+/// needs no COPY_SRC usage.
+pub fn read_storage(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    source: &wgpu::Buffer,
+    bytes: u64,
+) -> Vec<u8> {
+    let words = (bytes / 4) as u32;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("framework: copy_storage.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(COPY_STORAGE_WGSL.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("framework: copy storage"),
+        layout: None,
+        module: &module,
+        entry_point: Some("copy_words"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let destination = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("framework: readback copy"),
+        size: bytes,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("framework: readback staging"),
+        size: bytes,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("framework: copy storage"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: source,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(bytes),
+                }),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: destination.as_entire_binding(),
+            },
+        ],
+    });
+    let groups = words.div_ceil(COPY_GROUP);
+    let (x, y) = (groups.min(65_535), groups.div_ceil(65_535));
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups(x, y, 1);
+    }
+    encoder.copy_buffer_to_buffer(&destination, 0, &staging, 0, bytes);
+    queue.submit(std::iter::once(encoder.finish()));
+    let slice = staging.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    device.poll(wgpu::Maintain::Wait);
+    let data = slice.get_mapped_range().to_vec();
+    staging.unmap();
+    data
+}
