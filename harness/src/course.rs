@@ -144,6 +144,13 @@ pub struct SceneSpec {
     /// For `ssim`: the pass mark.
     #[serde(default)]
     pub min_ssim: Option<f64>,
+    /// A bonus scene (a course challenge): its points add to the score but not to `max_score`,
+    /// and failing it does not fail the exercise.
+    #[serde(default)]
+    pub bonus: bool,
+    /// For bonus scenes: the variant passed to the student's code as `frame.variant`.
+    #[serde(default)]
+    pub variant: Option<String>,
     /// Named byte outputs the scene collects from `Exercise::output` and grades as facts
     /// (see `compare/facts.rs`), e.g. `["checkerboard"]`.
     #[serde(default)]
@@ -161,7 +168,10 @@ impl SceneSpec {
             width: self.width,
             height: self.height,
             format,
-            frame: Frame { time: self.time },
+            frame: Frame {
+                time: self.time,
+                variant: self.variant.clone(),
+            },
             outputs: self.outputs.clone(),
             simulation: None,
         }

@@ -360,8 +360,14 @@ fn scene_check(scene: &SceneSpec) -> CheckResult {
     } else {
         format!("{kind} {} ({}x{})", scene.name, scene.width, scene.height)
     };
-    let mut check = CheckResult::new(format!("scene:{}", scene.name), title, scene.points);
+    let kind_title = if scene.bonus {
+        format!("bonus {title}")
+    } else {
+        title
+    };
+    let mut check = CheckResult::new(format!("scene:{}", scene.name), kind_title, scene.points);
     check.hidden = scene.hidden;
+    check.bonus = scene.bonus;
     check
 }
 

@@ -78,6 +78,8 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 tolerance: template.tolerance,
                 min_ssim: template.min_ssim,
                 outputs: template.outputs.clone(),
+                variant: template.variant.clone(),
+                bonus: false,
                 hidden: true,
             }
         })

@@ -60,6 +60,10 @@ pub struct CheckResult {
     /// know visibility show it only after the deadline.
     #[serde(default)]
     pub hidden: bool,
+    /// A bonus check: its points add to the score but not to `max_score`, and failing it does
+    /// not fail the exercise.
+    #[serde(default)]
+    pub bonus: bool,
 }
 
 /// A named measurement attached to a check.
@@ -88,6 +92,7 @@ impl CheckResult {
             metrics: Vec::new(),
             artifacts: Vec::new(),
             hidden: false,
+            bonus: false,
         }
     }
 
@@ -177,7 +182,8 @@ pub struct GradeReport {
 }
 
 impl GradeReport {
-    /// Builds the report from its checks, deriving `passed`, `score` and `max_score`.
+    /// Builds the report from its checks, deriving `passed`, `score` and `max_score` (bonus
+    /// checks add to the score only, and never fail the exercise).
     pub fn new(
         exercise: &str,
         title: &str,
@@ -187,13 +193,17 @@ impl GradeReport {
         timings: Timings,
     ) -> Self {
         let score = checks.iter().map(|c| c.score).sum();
-        let max_score = checks.iter().map(|c| c.max_score).sum();
+        let max_score = checks
+            .iter()
+            .filter(|c| !c.bonus)
+            .map(|c| c.max_score)
+            .sum();
         GradeReport {
             schema_version: REPORT_SCHEMA_VERSION,
             exercise: exercise.to_string(),
             title: title.to_string(),
             submission,
-            passed: checks.iter().all(|c| c.passed),
+            passed: checks.iter().all(|c| c.passed || c.bonus),
             score,
             max_score,
             adapter,

@@ -44,6 +44,10 @@ impl TargetFormat {
 pub struct Frame {
     /// Seconds since the animation started: what the course computes with `Instant::elapsed`.
     pub time: f32,
+    /// Which variant of the exercise a bonus scene asks for (e.g. `linear-filter`, `repeat`),
+    /// as the exercise's course file names it; `None` for the exercise as the course states it.
+    #[serde(default)]
+    pub variant: Option<String>,
 }
 
 /// One scene to render.
