@@ -1,7 +1,12 @@
 //! The course as data: exercises, their shaders and scenes, points and hints, from `course.toml`.
 
 use anyhow::{bail, Context};
-use headless::protocol::{Frame, SceneRequest, TargetFormat};
+use headless::protocol::{Frame, SceneRequest, SimulationRequest, TargetFormat};
+
+/// The file holding a simulation scene's initial particles, in the run's output folder.
+pub fn initial_file(scene: &str) -> String {
+    format!("{scene}.initial.bin")
+}
 use serde::Deserialize;
 
 /// The course files, compiled in so that a submission cannot change what it is graded on:
@@ -11,6 +16,7 @@ const EXERCISE_FILES: &[(&str, &str)] = &[
     ("ex1.toml", include_str!("../course/ex1.toml")),
     ("ex2.toml", include_str!("../course/ex2.toml")),
     ("ex3.toml", include_str!("../course/ex3.toml")),
+    ("ex4.toml", include_str!("../course/ex4.toml")),
 ];
 
 /// Every exercise, in course order.
@@ -76,6 +82,9 @@ pub struct ShaderSpec {
     pub file: String,
     /// Entry points the course's Rust side uses.
     pub entry_points: Vec<EntryPointSpec>,
+    /// A compute entry point that must guard its index with `arrayLength` (Exercise 5).
+    #[serde(default)]
+    pub length_guard: Option<String>,
 }
 
 /// An entry point an exercise requires.
@@ -119,6 +128,76 @@ pub enum CompareMode {
     Colour,
     /// Canonical SSIM (lowest channel) at least `min_ssim`.
     Ssim,
+    /// A particle scene: the image must show a point where each final particle is (graded from
+    /// the submission's own buffer, so no reference image is needed).
+    Points,
+}
+
+/// How a simulation scene's particle buffer is compared with the CPU reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SimulationMode {
+    /// Compare every `every` steps, each interval starting from the GPU's own state.
+    Lockstep,
+    /// Compare once, after the last step, from the initial state.
+    EndOfRun,
+}
+
+/// What a particle scene simulates (Exercise 5).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// How many particles.
+    pub particles: u32,
+    /// The seed of the initial state.
+    pub seed: u64,
+    /// The initial state's kind: `random`, or a hard case (see `particles::cases`).
+    pub case: String,
+    /// Seconds per step.
+    pub dt: f32,
+    /// Steps to run.
+    pub steps: u32,
+    /// The effects, by name, that the CPU reference composes (and nothing else).
+    pub effects: Vec<String>,
+    /// Lockstep or end of run.
+    pub mode: SimulationMode,
+    /// For lockstep: steps between comparisons.
+    #[serde(default)]
+    pub every: Option<u32>,
+    /// Points for the particle buffer check.
+    pub points: f64,
+}
+
+impl SimulationSpec {
+    /// The steps after which the buffer is read back.
+    pub fn checkpoints(&self) -> Vec<u32> {
+        match (self.mode, self.every) {
+            (SimulationMode::Lockstep, Some(k)) if k > 0 => {
+                let mut steps: Vec<u32> = (1..=self.steps / k).map(|i| i * k).collect();
+                if steps.last() != Some(&self.steps) {
+                    steps.push(self.steps);
+                }
+                steps
+            }
+            _ => vec![self.steps],
+        }
+    }
+
+    /// The bonus effects' parameters for the listed effects (zero for the others).
+    pub fn effect_params(&self) -> headless::Effects {
+        let on = |name: &str| self.effects.iter().any(|e| e == name);
+        headless::Effects {
+            gravity: if on("gravity") { 9.8 } else { 0.0 },
+            drag: if on("drag") { 0.5 } else { 0.0 },
+            attractor: if on("attractor") {
+                [0.25, -0.25]
+            } else {
+                [0.0, 0.0]
+            },
+            attractor_strength: if on("attractor") { 1.5 } else { 0.0 },
+            _pad: [0.0; 3],
+        }
+    }
 }
 
 /// One graded situation.
@@ -148,6 +227,9 @@ pub struct SceneSpec {
     /// and failing it does not fail the exercise.
     #[serde(default)]
     pub bonus: bool,
+    /// For particle scenes: what to simulate.
+    #[serde(default)]
+    pub simulation: Option<SimulationSpec>,
     /// For bonus scenes: the variant passed to the student's code as `frame.variant`.
     #[serde(default)]
     pub variant: Option<String>,
@@ -173,7 +255,14 @@ impl SceneSpec {
                 variant: self.variant.clone(),
             },
             outputs: self.outputs.clone(),
-            simulation: None,
+            simulation: self.simulation.as_ref().map(|sim| SimulationRequest {
+                initial: initial_file(&self.name),
+                count: sim.particles,
+                dt: sim.dt,
+                steps: sim.steps,
+                checkpoints: sim.checkpoints(),
+                effects: sim.effect_params(),
+            }),
         }
     }
 }
@@ -218,10 +307,12 @@ impl Course {
                 let ok = match scene.compare {
                     CompareMode::Colour => scene.tolerance.is_some(),
                     CompareMode::Ssim => scene.min_ssim.is_some(),
+                    CompareMode::Points => scene.simulation.is_some(),
                 };
                 if !ok {
                     bail!(
-                        "course.toml: {}/{}: `colour` needs `tolerance`, `ssim` needs `min_ssim`",
+                        "course.toml: {}/{}: `colour` needs `tolerance`, `ssim` needs `min_ssim`, \
+                         `points` needs a simulation",
                         ex.id,
                         scene.name
                     );

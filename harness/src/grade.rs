@@ -82,7 +82,8 @@ pub fn run_scenes(
             .map(|s| s.request(exercise.target_format))
             .collect(),
     };
-    let run = runner::run(binary, &request, &work_dir, options.timeout)?;
+    let inputs = simulation_inputs(scenes)?;
+    let run = runner::run(binary, &request, &inputs, &work_dir, options.timeout)?;
     let mut adapter = None;
     if let Some(response) = &run.response {
         if let Some(e) = &response.gpu_error {
@@ -101,6 +102,35 @@ pub fn run_scenes(
         images,
         duration: run.duration,
     })
+}
+
+/// A scene's reference image; particle scenes (graded from the submission's own buffer) have
+/// none and get an empty placeholder.
+fn expected_image(
+    references: &References,
+    exercise: &str,
+    scene: &SceneSpec,
+) -> anyhow::Result<RgbaImage> {
+    match scene.compare {
+        CompareMode::Points => Ok(RgbaImage::new(1, 1)),
+        _ => references.load(exercise, &scene.name),
+    }
+}
+
+/// The initial particle states of the simulation scenes, as the files the child reads.
+fn simulation_inputs(scenes: &[SceneSpec]) -> anyhow::Result<Vec<(String, Vec<u8>)>> {
+    scenes
+        .iter()
+        .filter_map(|scene| scene.simulation.as_ref().map(|sim| (scene, sim)))
+        .map(|(scene, sim)| {
+            let state =
+                crate::simulation::initial_state(&sim.case, sim.particles as usize, sim.seed)?;
+            Ok((
+                crate::course::initial_file(&scene.name),
+                bytemuck::cast_slice(&state).to_vec(),
+            ))
+        })
+        .collect()
 }
 
 /// Grades one submission of one exercise. An `Err` is the harness's own failure (exit 2);
@@ -123,7 +153,7 @@ pub fn check(
     let mut expected: Vec<RgbaImage> = exercise
         .scenes
         .iter()
-        .map(|s| references.load(&exercise.id, &s.name))
+        .map(|s| expected_image(references, &exercise.id, s))
         .collect::<anyhow::Result<_>>()?;
     let mut scenes = exercise.scenes.clone();
     if let Some(seed) = options.hidden_seed {
@@ -304,6 +334,30 @@ fn shader_checks(
             }
         };
         checks.push(entry);
+
+        if let (Some(entry_point), Some(module)) = (&spec.length_guard, &outcome.module) {
+            let source = String::from_utf8_lossy(&file.bytes);
+            let guard = CheckResult::new(
+                format!("bounds:{}", spec.file),
+                format!("{} guards its index with arrayLength", spec.file),
+                0.0,
+            );
+            checks.push(
+                match wgsl::missing_length_guard(&file.display, &source, module, entry_point) {
+                    None => guard.pass(format!(
+                        "`{entry_point}` returns early past the array's end."
+                    )),
+                    Some(d) => {
+                        all_ok = false;
+                        let mut guard = guard
+                            .fail(format!("{}.", d.message))
+                            .diagnose("missing_length_guard");
+                        guard.diagnostics = vec![d];
+                        guard
+                    }
+                },
+            );
+        }
     }
     all_ok
 }
@@ -555,6 +609,10 @@ fn grade_scenes(
             Err(check) => {
                 remove_artifacts(out_dir, &scene.name);
                 checks.push((**check).clone());
+                // The scene's facts still count towards the maximum: graded as missing.
+                for name in &scene.outputs {
+                    checks.push(crate::compare::facts::grade(exercise, scene, name, None));
+                }
                 continue;
             }
             Ok(output) => output,
@@ -565,6 +623,12 @@ fn grade_scenes(
             CompareMode::Colour => {
                 colour::grade(check, actual, &expected[i], scene.tolerance.unwrap_or(2))
             }
+            CompareMode::Points => match final_particles(scene, produced) {
+                Some(particles) => crate::compare::points::grade(check, actual, &particles),
+                None => check.fail(
+                    "The final particle buffer did not come back, so the image cannot be checked.",
+                ),
+            },
             CompareMode::Ssim => {
                 // Only a scene of the first one's size can be compared with it.
                 let same_size = (scene.width, scene.height) == (scenes[0].width, scenes[0].height);
@@ -585,6 +649,14 @@ fn grade_scenes(
         };
         if check.passed {
             remove_artifacts(out_dir, &scene.name);
+        } else if scene.compare == CompareMode::Points {
+            // Graded from the submission's own buffer: there is no expected image to show.
+            let path = out_dir.join(format!("{}-actual.png", scene.name));
+            images::write_png(&path, actual)?;
+            check.artifacts = vec![Artifact {
+                kind: "actual".into(),
+                path: workspace.display(&path),
+            }];
         } else {
             check.artifacts =
                 write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
@@ -601,6 +673,14 @@ fn grade_scenes(
         }
     }
     Ok(checks)
+}
+
+/// The particles a simulation scene ended with, from its last checkpoint.
+fn final_particles(scene: &SceneSpec, produced: &SceneOutput) -> Option<Vec<headless::Particle>> {
+    let sim = scene.simulation.as_ref()?;
+    let bytes = produced.outputs.get(&format!("step{}", sim.steps))?;
+    let size = std::mem::size_of::<headless::Particle>();
+    (bytes.len() == sim.particles as usize * size).then(|| bytemuck::pod_collect_to_vec(bytes))
 }
 
 /// The artifact kinds, in the order feedback lists them.

@@ -31,12 +31,12 @@ fn the_classroom_workflow_grading_step_publishes_a_result() {
         output.status,
         String::from_utf8_lossy(&output.stderr)
     );
-    // The stubs as shipped: a grade of 2 of 30 (ex3's first scene), not a grader failure.
+    // The stubs as shipped: a failing grade, not a grader failure.
     let object: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&result).unwrap()).unwrap();
     assert_eq!(object["version"], 1);
     assert_eq!(object["status"], "fail");
-    assert_eq!(object["max_score"], 30.0);
+    assert!(object["max_score"].as_f64().unwrap() >= 30.0, "{object:#}");
     let published = std::fs::read_to_string(&github_output).unwrap();
     let encoded = published
         .trim()

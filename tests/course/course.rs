@@ -3,7 +3,7 @@
 
 use crate::support::{check, harness, harness_with_env};
 
-const EXERCISES: [&str; 3] = ["ex1", "ex2", "ex3"];
+const EXERCISES: [&str; 4] = ["ex1", "ex2", "ex3", "ex4"];
 
 #[test]
 fn every_solution_scores_full_marks() {
@@ -13,7 +13,15 @@ fn every_solution_scores_full_marks() {
         let report = run.json();
         assert_eq!(report["passed"], true, "{}", run.explain());
         assert!(report["max_score"].as_f64().unwrap() > 0.0);
-        assert_eq!(report["score"], report["max_score"], "{}", run.explain());
+        // Bonus scenes add to the score beyond max_score: every check must pass.
+        for check in report["checks"].as_array().unwrap() {
+            assert_eq!(check["verdict"], "pass", "{ex}: {check:#}");
+        }
+        assert!(
+            report["score"].as_f64() >= report["max_score"].as_f64(),
+            "{}",
+            run.explain()
+        );
         assert_eq!(report["exercise"], ex);
         assert!(
             report["adapter"]["name"]
@@ -38,6 +46,7 @@ fn every_stub_fails_and_names_what_is_missing() {
             "create the render pipeline",
         ),
         ("ex3", "scene:t1", "ignores_time", "does not move with time"),
+        ("ex4", "scene:quad", "todo", "make_checkerboard"),
     ];
     for (ex, name, diagnosis, words) in expected {
         let run = harness(&["check", ex, "--format", "json", "-q"]);

@@ -92,3 +92,8 @@ fn ex2_fixtures() {
 fn ex3_fixtures() {
     run_fixtures("ex3");
 }
+
+#[test]
+fn ex4_fixtures() {
+    run_fixtures("ex4");
+}
