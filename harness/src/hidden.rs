@@ -80,6 +80,11 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 outputs: template.outputs.clone(),
                 variant: template.variant.clone(),
                 bonus: false,
+                // A particle scene keeps its physics and gets a new initial state.
+                simulation: template.simulation.clone().map(|mut sim| {
+                    sim.seed = rng.next();
+                    sim
+                }),
                 hidden: true,
             }
         })
@@ -99,6 +104,13 @@ pub fn expected(
     scenes: &[SceneSpec],
     options: &CheckOptions,
 ) -> anyhow::Result<Vec<RgbaImage>> {
+    // Particle scenes are graded from the submission's own buffer: nothing to render.
+    if scenes
+        .iter()
+        .all(|s| s.compare == crate::course::CompareMode::Points)
+    {
+        return Ok(vec![RgbaImage::new(1, 1); scenes.len()]);
+    }
     let key = (exercise.id.clone(), seed, options.adapter.to_string());
     if let Some(images) = RENDERED
         .lock()

@@ -17,6 +17,7 @@ pub mod reference;
 pub mod render;
 pub mod report;
 pub mod runner;
+pub mod simulation;
 pub mod submission;
 pub mod summary;
 pub mod wgsl;

@@ -46,10 +46,12 @@ pub struct RunOutcome {
 }
 
 /// Runs `binary` on `request` inside `work_dir` (emptied first; the caller removes it after
-/// reading the outputs), killing it after `timeout`.
+/// reading the outputs), with `inputs` written into the output folder first, killing it after
+/// `timeout`.
 pub fn run(
     binary: &Path,
     request: &Request,
+    inputs: &[(String, Vec<u8>)],
     work_dir: &Path,
     timeout: Duration,
 ) -> anyhow::Result<RunOutcome> {
@@ -59,6 +61,11 @@ pub fn run(
     }
     std::fs::create_dir_all(&request.output_dir)
         .with_context(|| format!("creating {}", request.output_dir.display()))?;
+    // Inputs the scenes read (Exercise 5's initial particles) go beside the outputs.
+    for (name, bytes) in inputs {
+        std::fs::write(request.output_dir.join(name), bytes)
+            .with_context(|| format!("writing the input {name}"))?;
+    }
     let request_path = work_dir.join("request.json");
     std::fs::write(&request_path, serde_json::to_vec_pretty(request)?)?;
 

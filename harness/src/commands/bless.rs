@@ -71,6 +71,13 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
             .adapter
             .context("the solution's run reported no adapter")?;
         for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
+            // Particle scenes are graded from the submission's own buffer: no reference image.
+            if scene.compare == crate::course::CompareMode::Points {
+                image.map_err(|check| {
+                    anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
+                })?;
+                continue;
+            }
             let image = image.map(|o| o.image).map_err(|check| {
                 anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
             })?;

@@ -4,6 +4,7 @@ pub mod colour;
 pub mod diagnose;
 pub mod facts;
 pub mod picture;
+pub mod points;
 pub mod texture;
 
 use image::{Rgba, RgbaImage};

@@ -5,6 +5,7 @@
 //! reads are translations: types as WGSL spells them, expressions as the student wrote them,
 //! and the line they wrote them on.
 
+mod bounds;
 mod entry_points;
 mod function_errors;
 mod guard;
@@ -30,6 +31,7 @@ use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use crate::diagnostic::Diagnostic;
 use render::{to_diagnostic, Finding};
 
+pub use bounds::missing_length_guard;
 pub use entry_points::{check_entry_points, parse_stage, EntryPointSpec};
 
 /// The outcome of checking one WGSL file.

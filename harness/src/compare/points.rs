@@ -1,0 +1,114 @@
+//! The `points` comparison (Exercise 5's render): every final particle must show as a point at
+//! its place in the target, and nothing else may be drawn. It is graded from the submission's
+//! own particle buffer, so it needs no reference image and does not depend on how a GPU rounds
+//! the simulation.
+
+use crate::report::CheckResult;
+use headless::Particle;
+use image::RgbaImage;
+use std::collections::HashMap;
+
+/// Share of particles that must show, and of drawn pixels that must have a particle near.
+/// Not 100%: a particle exactly on the right or top wall maps to the pixel just outside the
+/// target, where no point is drawn.
+const REQUIRED: f64 = 0.99;
+
+/// The pixel a particle's point covers, if inside the target: clip space -1..1 maps to the
+/// target's width and height, y pointing up.
+fn pixel(p: &Particle, width: u32, height: u32) -> Option<(u32, u32)> {
+    let x = ((p.position[0] as f64 + 1.0) * 0.5 * width as f64).floor();
+    let y = ((1.0 - p.position[1] as f64) * 0.5 * height as f64).floor();
+    (x >= 0.0 && y >= 0.0 && x < width as f64 && y < height as f64).then_some((x as u32, y as u32))
+}
+
+/// The background: the most common colour where no particle is. When particles cover every
+/// pixel (1,000,003 of them on 256x256), the course's clear colour, black.
+fn background(image: &RgbaImage, occupied: &[bool]) -> [u8; 3] {
+    let mut counts: HashMap<[u8; 3], usize> = HashMap::new();
+    for (p, taken) in image.pixels().zip(occupied) {
+        if !taken {
+            *counts.entry([p[0], p[1], p[2]]).or_default() += 1;
+        }
+    }
+    counts
+        .into_iter()
+        .max_by_key(|(_, n)| *n)
+        .map(|(c, _)| c)
+        .unwrap_or([0, 0, 0])
+}
+
+/// Grades the render of `particles` (the final state the submission's buffer held).
+pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> CheckResult {
+    let (w, h) = image.dimensions();
+    let places: Vec<(u32, u32)> = particles.iter().filter_map(|p| pixel(p, w, h)).collect();
+    // Pixels within one of a particle's: where a point may legitimately be drawn.
+    let mut occupied = vec![false; (w * h) as usize];
+    for &(x, y) in &places {
+        for nx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
+            for ny in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+                occupied[(ny * w + nx) as usize] = true;
+            }
+        }
+    }
+    let bg = background(image, &occupied);
+    let drawn = |x: u32, y: u32| {
+        let p = image.get_pixel(x, y);
+        [p[0], p[1], p[2]] != bg
+    };
+    let near_drawn = |x: u32, y: u32| {
+        (x.saturating_sub(1)..=(x + 1).min(w - 1))
+            .any(|nx| (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| drawn(nx, ny)))
+    };
+    let shown = places.iter().filter(|&&(x, y)| near_drawn(x, y)).count();
+    let lit: Vec<(u32, u32)> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| drawn(x, y))
+        .collect();
+    let stray = lit
+        .iter()
+        .filter(|&&(x, y)| !occupied[(y * w + x) as usize])
+        .count();
+    let shown_share = shown as f64 / places.len().max(1) as f64;
+    let clean_share = 1.0 - stray as f64 / lit.len().max(1) as f64;
+    let check = check
+        .metric("particles_shown", shown_share)
+        .metric("drawn_pixels_on_particles", clean_share);
+    if lit.is_empty() && !places.is_empty() {
+        return check
+            .fail("Nothing was drawn: the target is one colour.")
+            .diagnose("nothing_drawn")
+            .hint(
+                "Draw with topology PointList, the particle buffer as the vertex buffer \
+                 (set_vertex_buffer(0, ...)), and draw(0..count, 0..1).",
+            );
+    }
+    if shown_share < REQUIRED {
+        return check
+            .fail(format!(
+                "Only {:.1}% of the particles show where their positions say they are (needs \
+                 {:.0}%).",
+                shown_share * 100.0,
+                REQUIRED * 100.0
+            ))
+            .diagnose("particles_not_drawn")
+            .hint(
+                "The vertex shader should output vec4f(position, 0.0, 1.0) for each particle; \
+                 check the vertex layout (stride 16, Float32x2 at offset 0) and the draw count.",
+            );
+    }
+    if clean_share < REQUIRED {
+        return check
+            .fail(format!(
+                "{:.1}% of the drawn pixels have no particle near them (at most {:.0}% may).",
+                (1.0 - clean_share) * 100.0,
+                (1.0 - REQUIRED) * 100.0
+            ))
+            .diagnose("stray_pixels")
+            .hint("Clear the target first, and draw only the particles (one point each).");
+    }
+    check.pass(format!(
+        "{:.1}% of the particles show at their positions; {:.1}% of drawn pixels are particles.",
+        shown_share * 100.0,
+        clean_share * 100.0
+    ))
+}
