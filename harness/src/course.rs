@@ -17,6 +17,7 @@ const EXERCISE_FILES: &[(&str, &str)] = &[
     ("ex2.toml", include_str!("../course/ex2.toml")),
     ("ex3.toml", include_str!("../course/ex3.toml")),
     ("ex4.toml", include_str!("../course/ex4.toml")),
+    ("ex5.toml", include_str!("../course/ex5.toml")),
 ];
 
 /// Every exercise, in course order.
@@ -169,11 +170,16 @@ pub struct SimulationSpec {
 }
 
 impl SimulationSpec {
-    /// The steps after which the buffer is read back.
+    /// The steps after which the buffer is read back. In lockstep mode the first is always
+    /// step 1: a one-step interval is where a wrong dt or bounce shows plainly, before bounces
+    /// blur it, so its comparison names the cause best.
     pub fn checkpoints(&self) -> Vec<u32> {
         match (self.mode, self.every) {
             (SimulationMode::Lockstep, Some(k)) if k > 0 => {
-                let mut steps: Vec<u32> = (1..=self.steps / k).map(|i| i * k).collect();
+                let mut steps: Vec<u32> = std::iter::once(1)
+                    .chain((1..=self.steps / k).map(|i| i * k))
+                    .collect();
+                steps.dedup();
                 if steps.last() != Some(&self.steps) {
                     steps.push(self.steps);
                 }

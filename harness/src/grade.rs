@@ -123,8 +123,7 @@ fn simulation_inputs(scenes: &[SceneSpec]) -> anyhow::Result<Vec<(String, Vec<u8
         .iter()
         .filter_map(|scene| scene.simulation.as_ref().map(|sim| (scene, sim)))
         .map(|(scene, sim)| {
-            let state =
-                crate::simulation::initial_state(&sim.case, sim.particles as usize, sim.seed)?;
+            let state = crate::simulation::initial_state(sim)?;
             Ok((
                 crate::course::initial_file(&scene.name),
                 bytemuck::cast_slice(&state).to_vec(),
@@ -213,6 +212,9 @@ pub fn check(
             };
             for scene in &scenes {
                 checks.push(scene_check(scene).skip(reason));
+                if let Some(sim) = &scene.simulation {
+                    checks.push(crate::simulation::grade(scene, sim, None).skip(reason));
+                }
             }
         }
     }
@@ -613,6 +615,9 @@ fn grade_scenes(
                 for name in &scene.outputs {
                     checks.push(crate::compare::facts::grade(exercise, scene, name, None));
                 }
+                if let Some(sim) = &scene.simulation {
+                    checks.push(crate::simulation::grade(scene, sim, None));
+                }
                 continue;
             }
             Ok(output) => output,
@@ -662,6 +667,13 @@ fn grade_scenes(
                 write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
         }
         checks.push(check);
+        if let Some(sim) = &scene.simulation {
+            checks.push(crate::simulation::grade(
+                scene,
+                sim,
+                Some(&produced.outputs),
+            ));
+        }
         // Named outputs are facts graded on their own (Exercise 4's checkerboard bytes).
         for name in &scene.outputs {
             checks.push(crate::compare::facts::grade(

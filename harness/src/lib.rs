@@ -12,6 +12,7 @@ pub mod grade;
 pub mod hidden;
 pub mod images;
 pub mod metric;
+pub mod particles;
 pub mod progress;
 pub mod reference;
 pub mod render;

@@ -1,25 +1,206 @@
-//! Exercise 5's grading side: the initial states the grader hands a simulation, and (with
-//! `particles/`) the comparison of its buffer with the CPU reference.
+//! Exercise 5's grading side: the initial state a scene hands the submission, and the check of
+//! its particle buffer against the CPU reference ([`crate::particles`]) at the checkpoints.
 
+use crate::course::{SceneSpec, SimulationMode, SimulationSpec};
+use crate::particles::initial::{seeded, HardCase};
+use crate::particles::policy::{check_run, Comparison, Policy};
+use crate::particles::stepper::Simulation;
+use crate::report::CheckResult;
+use anyhow::{bail, Context};
 use headless::Particle;
+use std::collections::BTreeMap;
 
-/// The initial particles of a scene: `case` names the kind of state, `seed` makes it.
-pub fn initial_state(case: &str, count: usize, seed: u64) -> anyhow::Result<Vec<Particle>> {
-    let mut state = seed;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+/// The initial particles of a scene: `random` (the course's ranges, seeded), or a hard case by
+/// its name (`walls`, `subnormals`, `crosses-box-in-one-step`, `on-attractor`, ...).
+pub fn initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
+    let state = match sim.case.as_str() {
+        "random" => seeded(sim.particles as usize, sim.seed),
+        name => {
+            let case = HardCase::ALL
+                .into_iter()
+                .find(|c| c.name() == name)
+                .with_context(|| {
+                    let names: Vec<&str> = HardCase::ALL.iter().map(|c| c.name()).collect();
+                    format!(
+                        "unknown initial state '{name}'; there are: random, {}",
+                        names.join(", ")
+                    )
+                })?;
+            case.particles(sim.dt, &sim.effect_params(), sim.seed)
+        }
     };
-    match case {
-        "random" => Ok((0..count)
-            .map(|_| Particle {
-                position: [next() * 2.0 - 1.0, next() * 2.0 - 1.0],
-                velocity: [next() - 0.5, next() - 0.5],
-            })
-            .collect()),
-        other => anyhow::bail!("unknown initial state '{other}'"),
+    if state.len() != sim.particles as usize {
+        bail!(
+            "the initial state '{}' has {} particles but the scene says particles = {}",
+            sim.case,
+            state.len(),
+            sim.particles
+        );
+    }
+    Ok(state)
+}
+
+/// The comparison policy a scene asks for.
+pub fn policy(sim: &SimulationSpec) -> Policy {
+    match sim.mode {
+        SimulationMode::Lockstep => Policy::lockstep(sim.every.unwrap_or(1)),
+        SimulationMode::EndOfRun => Policy::end_of_run(),
+    }
+}
+
+/// Grades a scene's particle buffer at its checkpoints (`stepN` outputs).
+pub fn grade(
+    scene: &SceneSpec,
+    sim: &SimulationSpec,
+    outputs: Option<&BTreeMap<String, Vec<u8>>>,
+) -> CheckResult {
+    let mut check = CheckResult::new(
+        format!("particles:{}", scene.name),
+        format!(
+            "particles of scene {} ({} particles, {} steps, {})",
+            scene.name,
+            sim.particles,
+            sim.steps,
+            sim.effects.join("+")
+        ),
+        sim.points,
+    );
+    check.hidden = scene.hidden;
+    check.bonus = scene.bonus;
+    let Some(outputs) = outputs else {
+        return check.skip("Not run: the scene did not finish.");
+    };
+    let initial = match initial_state(sim) {
+        Ok(state) => state,
+        Err(e) => {
+            return check.fail(format!(
+                "The grader could not make this scene's initial state: {e:#}."
+            ))
+        }
+    };
+    let reference = match Simulation::from_names(&sim.effects, &sim.effect_params()) {
+        Ok(reference) => reference,
+        Err(e) => {
+            return check.fail(format!(
+                "The scene lists effects the grader does not know: {e}."
+            ))
+        }
+    };
+    let size = std::mem::size_of::<Particle>();
+    let mut states: Vec<(u32, Vec<Particle>)> = Vec::new();
+    for step in sim.checkpoints() {
+        let Some(bytes) = outputs.get(&format!("step{step}")) else {
+            return check.fail(format!(
+                "The particle buffer after step {step} did not come back."
+            ));
+        };
+        if bytes.len() % size != 0 {
+            return check
+                .fail(format!("The particle buffer after step {step} has {} bytes, not a whole number of 16-byte particles.", bytes.len()))
+                .diagnose("wrong_count");
+        }
+        states.push((step, bytemuck::pod_collect_to_vec(bytes)));
+    }
+    let borrowed: Vec<(u32, &[Particle])> =
+        states.iter().map(|(s, p)| (*s, p.as_slice())).collect();
+    let verdict = check_run(&reference, sim.dt, &initial, &borrowed, &policy(sim));
+    let intervals = verdict.comparisons.len();
+    let check = check.metric("intervals", intervals as f64).metric(
+        "largest_error",
+        verdict
+            .comparisons
+            .iter()
+            .filter_map(|c| c.largest.as_ref())
+            .map(|m| m.error as f64)
+            .fold(0.0, f64::max),
+    );
+    match verdict.first_failure() {
+        None => {
+            let ambiguous: usize = verdict.comparisons.iter().map(|c| c.wall_ambiguous).sum();
+            check.pass(format!(
+                "Matches the CPU reference at all {intervals} checkpoint(s){}.",
+                if ambiguous > 0 {
+                    format!(" ({ambiguous} bounce decision(s) within rounding of a wall accepted either way)")
+                } else {
+                    String::new()
+                }
+            ))
+        }
+        Some(c) => failure(check, c),
+    }
+}
+
+/// The feedback for a failing comparison: how many, the first bad particle, and the cause.
+fn failure(check: CheckResult, c: &Comparison) -> CheckResult {
+    let mut message = format!(
+        "After step {} (from step {}): {} of {} particles are out of tolerance (at most {} may be).",
+        c.to_step, c.from_step, c.out_of_tolerance, c.expected_count, c.allowed
+    );
+    if let Some(nan) = &c.nan {
+        message.push_str(&format!(
+            " {} hold NaN (first: particle {}).",
+            nan.count, nan.first
+        ));
+    }
+    if let Some(inf) = &c.infinite {
+        message.push_str(&format!(
+            " {} hold infinity (first: particle {}).",
+            inf.count, inf.first
+        ));
+    }
+    if let Some(bad) = &c.first_bad {
+        message.push_str(&format!(
+            " The first is particle {}: expected position ({}, {}) velocity ({}, {}), got position ({}, {}) velocity ({}, {}).",
+            bad.index,
+            bad.expected.position[0],
+            bad.expected.position[1],
+            bad.expected.velocity[0],
+            bad.expected.velocity[1],
+            bad.actual.position[0],
+            bad.actual.position[1],
+            bad.actual.velocity[0],
+            bad.actual.velocity[1],
+        ));
+    }
+    for v in &c.violations {
+        message.push_str(&format!(
+            " {}.",
+            serde_json::to_string(v).unwrap_or_default()
+        ));
+    }
+    let mut check = check.fail(message);
+    if let Some(cause) = c.causes.first() {
+        check = check
+            .diagnose(cause_code(cause))
+            .hint(format!("Likely cause: {cause}."));
+        for other in c.causes.iter().skip(1) {
+            check = check.hint(format!("Also possible: {other}."));
+        }
+    }
+    check
+}
+
+/// The diagnosis code of a cause, as reports and fixtures name it.
+fn cause_code(cause: &crate::particles::causes::Cause) -> &'static str {
+    use crate::particles::causes::Cause;
+    match cause {
+        Cause::WrongCount { .. } => "wrong_count",
+        Cause::NonFinite { .. } => "not_finite",
+        Cause::NotMoved { .. } => "not_moved",
+        Cause::DtScaled { factor, .. } if (*factor - 2.0).abs() < 0.05 => "dt_twice",
+        Cause::DtScaled { factor, inverse_dt }
+            if (*factor - inverse_dt).abs() < 0.05 * inverse_dt =>
+        {
+            "dt_ignored"
+        }
+        Cause::DtScaled { .. } => "dt_scaled",
+        Cause::TailUntouched { .. } => "dispatch_rounded_down",
+        Cause::LastParticleOnly { .. } => "missing_length_guard",
+        Cause::LeavesBox { .. } => "no_clamp",
+        Cause::NotNegated { .. } => "bounce_wrong_sign",
+        Cause::SwappedAxes { .. } => "bounce_wrong_axis",
+        Cause::NegatesBoth { .. } => "bounce_negates_both",
+        Cause::NegatedWithoutWall { .. } => "bounce_without_wall",
+        Cause::EffectMissing { .. } => "effect_missing",
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::support::{check, harness, harness_with_env};
 
-const EXERCISES: [&str; 4] = ["ex1", "ex2", "ex3", "ex4"];
+const EXERCISES: [&str; 5] = ["ex1", "ex2", "ex3", "ex4", "ex5"];
 
 #[test]
 fn every_solution_scores_full_marks() {
@@ -47,6 +47,12 @@ fn every_stub_fails_and_names_what_is_missing() {
         ),
         ("ex3", "scene:t1", "ignores_time", "does not move with time"),
         ("ex4", "scene:quad", "todo", "make_checkerboard"),
+        (
+            "ex5",
+            "bounds:compute.wgsl",
+            "missing_length_guard",
+            "arrayLength",
+        ),
     ];
     for (ex, name, diagnosis, words) in expected {
         let run = harness(&["check", ex, "--format", "json", "-q"]);

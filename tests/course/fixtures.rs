@@ -97,3 +97,8 @@ fn ex3_fixtures() {
 fn ex4_fixtures() {
     run_fixtures("ex4");
 }
+
+#[test]
+fn ex5_fixtures() {
+    run_fixtures("ex5");
+}

@@ -163,13 +163,13 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
         .join(format!("{exercise}-{name}-{call}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    for file in ["src", "shader.wgsl"] {
-        let from = base.join(file);
-        if from.is_dir() {
-            std::fs::create_dir_all(dir.join(file)).unwrap();
-            copy_tree(&from, &dir.join(file));
-        } else if from.exists() {
-            std::fs::copy(&from, dir.join(file)).unwrap();
+    // src/ and every shader of the exercise.
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    copy_tree(&base.join("src"), &dir.join("src"));
+    for entry in std::fs::read_dir(&base).unwrap().flatten() {
+        let path = entry.path();
+        if path.extension().is_some_and(|e| e == "wgsl") {
+            std::fs::copy(&path, dir.join(entry.file_name())).unwrap();
         }
     }
     for entry in walk(&fixture_dir) {

@@ -2,6 +2,7 @@
 //! 0 passed, 1 not passed, 2 the harness itself failed.
 
 pub mod batch;
+pub mod bench;
 pub mod bless;
 pub mod check;
 pub mod compare;

@@ -8,17 +8,27 @@ use headless::Particle;
 use image::RgbaImage;
 use std::collections::HashMap;
 
-/// Share of particles that must show, and of drawn pixels that must have a particle near.
-/// Not 100%: a particle exactly on the right or top wall maps to the pixel just outside the
-/// target, where no point is drawn.
+/// Share of the (graded) particles that must show, and of drawn pixels that must have a
+/// particle near: not 100%, so that a rasteriser's tie rules at pixel edges cannot fail a
+/// correct render.
 const REQUIRED: f64 = 0.99;
 
 /// The pixel a particle's point covers, if inside the target: clip space -1..1 maps to the
 /// target's width and height, y pointing up.
 fn pixel(p: &Particle, width: u32, height: u32) -> Option<(u32, u32)> {
-    let x = ((p.position[0] as f64 + 1.0) * 0.5 * width as f64).floor();
-    let y = ((1.0 - p.position[1] as f64) * 0.5 * height as f64).floor();
-    (x >= 0.0 && y >= 0.0 && x < width as f64 && y < height as f64).then_some((x as u32, y as u32))
+    let (x, y) = (p.position[0] as f64, p.position[1] as f64);
+    if !(-1.0..=1.0).contains(&x) || !(-1.0..=1.0).contains(&y) {
+        return None;
+    }
+    // A particle on the right or bottom wall maps to the pixel just past the edge; its point,
+    // if drawn, lights the edge pixel.
+    let px = ((x + 1.0) * 0.5 * width as f64)
+        .floor()
+        .min(width as f64 - 1.0);
+    let py = ((1.0 - y) * 0.5 * height as f64)
+        .floor()
+        .min(height as f64 - 1.0);
+    Some((px as u32, py as u32))
 }
 
 /// The background: the most common colour where no particle is. When particles cover every
@@ -41,6 +51,15 @@ fn background(image: &RgbaImage, occupied: &[bool]) -> [u8; 3] {
 pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> CheckResult {
     let (w, h) = image.dimensions();
     let places: Vec<(u32, u32)> = particles.iter().filter_map(|p| pixel(p, w, h)).collect();
+    // A point on the target's edge (a particle clamped to a wall) is drawn or clipped as the
+    // rasteriser's tie rules decide: it may light its pixels, but only points at least a pixel
+    // inside must show.
+    let (mx, my) = (2.0 / w as f32, 2.0 / h as f32);
+    let graded: Vec<(u32, u32)> = particles
+        .iter()
+        .filter(|p| p.position[0].abs() <= 1.0 - mx && p.position[1].abs() <= 1.0 - my)
+        .filter_map(|p| pixel(p, w, h))
+        .collect();
     // Pixels within one of a particle's: where a point may legitimately be drawn.
     let mut occupied = vec![false; (w * h) as usize];
     for &(x, y) in &places {
@@ -59,7 +78,7 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
         (x.saturating_sub(1)..=(x + 1).min(w - 1))
             .any(|nx| (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| drawn(nx, ny)))
     };
-    let shown = places.iter().filter(|&&(x, y)| near_drawn(x, y)).count();
+    let shown = graded.iter().filter(|&&(x, y)| near_drawn(x, y)).count();
     let lit: Vec<(u32, u32)> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
         .filter(|&(x, y)| drawn(x, y))
@@ -68,12 +87,16 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
         .iter()
         .filter(|&&(x, y)| !occupied[(y * w + x) as usize])
         .count();
-    let shown_share = shown as f64 / places.len().max(1) as f64;
+    let shown_share = if graded.is_empty() {
+        1.0
+    } else {
+        shown as f64 / graded.len() as f64
+    };
     let clean_share = 1.0 - stray as f64 / lit.len().max(1) as f64;
     let check = check
         .metric("particles_shown", shown_share)
         .metric("drawn_pixels_on_particles", clean_share);
-    if lit.is_empty() && !places.is_empty() {
+    if lit.is_empty() && !graded.is_empty() {
         return check
             .fail("Nothing was drawn: the target is one colour.")
             .diagnose("nothing_drawn")

@@ -1,0 +1,164 @@
+//! `harness bench`: figures for the CPU particle reference (the owner adds lavapipe's GPU
+//! timings beside them), so that "a scene costs what it lists" is measured, not claimed.
+
+use crate::particles::policy::{compare, Policy, Reference};
+use crate::particles::stability::{SURVEY_DT, SURVEY_EFFECTS};
+use crate::particles::{initial, EffectName, EffectSet, Simulation};
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// One measured figure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BenchFigure {
+    /// `particles/cpu/integrate+bounce/10000`.
+    pub name: String,
+    /// The median of the repetitions.
+    pub value: f64,
+    /// `Msteps/s` (million particle-steps per second), `GB/s`, `ms`.
+    pub unit: String,
+}
+
+/// Repetitions per figure; the median is reported.
+const REPETITIONS: usize = 7;
+
+/// Particle-steps per repetition: long enough (tens of ms) for a stable clock reading.
+const WORK: usize = 10_000_000;
+
+/// The effect sets measured: the course's two, each bonus effect added alone, and all five.
+fn sets() -> [EffectSet; 5] {
+    let ib = EffectSet::COURSE;
+    [
+        ib,
+        ib.with(EffectName::Gravity),
+        ib.with(EffectName::Drag),
+        ib.with(EffectName::Attractor),
+        EffectSet::ALL,
+    ]
+}
+
+/// Seconds for one repetition of `f`, median of `repetitions` (after one warm-up).
+fn median_seconds(repetitions: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut times: Vec<f64> = (0..repetitions)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[repetitions / 2]
+}
+
+fn figure(name: String, value: f64, unit: &str) -> BenchFigure {
+    BenchFigure {
+        name,
+        value,
+        unit: unit.to_string(),
+    }
+}
+
+/// Particle-steps per second of the CPU reference per effect set and size; the same through
+/// the dynamic (match per effect) loop for the first size; one pass over memory per step,
+/// with the bandwidth it implies (32 bytes per particle-step: read and write 16), for sizes
+/// of a million and more; and what one lockstep check of 10 steps costs.
+pub fn particles(sizes: &[usize]) -> Vec<BenchFigure> {
+    measure(sizes, WORK, REPETITIONS)
+}
+
+/// [`particles`] with `work` particle-steps per repetition.
+fn measure(sizes: &[usize], work: usize, repetitions: usize) -> Vec<BenchFigure> {
+    let median_seconds = |f: &mut dyn FnMut()| median_seconds(repetitions, f);
+    let mut out = Vec::new();
+    for &n in sizes {
+        let start = initial::seeded(n, 1);
+        let steps = (work / n.max(1)).max(1) as u32;
+        let work = (n as f64) * f64::from(steps);
+        for set in sets() {
+            let sim = Simulation::new(set, &SURVEY_EFFECTS);
+            let mut ps = start.clone();
+            let s = median_seconds(&mut || sim.run(black_box(&mut ps), SURVEY_DT, steps));
+            out.push(figure(
+                format!("particles/cpu/{set}/{n}"),
+                work / s / 1e6,
+                "Msteps/s",
+            ));
+            if n == sizes[0] {
+                let mut ps = start.clone();
+                let s =
+                    median_seconds(&mut || sim.run_dynamic(black_box(&mut ps), SURVEY_DT, steps));
+                out.push(figure(
+                    format!("particles/cpu-dynamic/{set}/{n}"),
+                    work / s / 1e6,
+                    "Msteps/s",
+                ));
+            }
+        }
+        let sim = Simulation::new(EffectSet::COURSE, &SURVEY_EFFECTS);
+        if n >= 1_000_000 {
+            // The GPU's access pattern: every step streams the whole array in and out.
+            let mut ps = start.clone();
+            let s = median_seconds(&mut || {
+                for _ in 0..steps {
+                    sim.step(black_box(&mut ps), SURVEY_DT);
+                }
+            });
+            let rate = work / s;
+            let name = format!("particles/cpu/integrate+bounce/{n}/one-pass-per-step");
+            out.push(figure(name.clone(), rate / 1e6, "Msteps/s"));
+            out.push(figure(
+                format!("{name}/bandwidth"),
+                rate * 32.0 / 1e9,
+                "GB/s",
+            ));
+        }
+        let policy = Policy::lockstep(10);
+        let mut gpu = start.clone();
+        sim.run(&mut gpu, SURVEY_DT, 10);
+        let s = median_seconds(&mut || {
+            let reference = Reference::compute(&sim, &start, SURVEY_DT, 0, 10, &policy);
+            black_box(compare(&reference, &gpu, &policy));
+        });
+        out.push(figure(
+            format!("particles/policy/lockstep-check-10-steps/integrate+bounce/{n}"),
+            s * 1e3,
+            "ms",
+        ));
+    }
+    out
+}
+
+/// Prints figures as a table, or as a JSON array of `{name, value, unit}`.
+pub fn print(figures: &[BenchFigure], json: bool) {
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(figures).expect("figures serialize")
+        );
+        return;
+    }
+    let width = figures.iter().map(|f| f.name.len()).max().unwrap_or(0);
+    for f in figures {
+        println!("{:width$}  {:>10.3}  {}", f.name, f.value, f.unit);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_name_every_set_and_size_and_print_as_json() {
+        // Little work per figure: a debug build runs this.
+        let figures = measure(&[1_000], 20_000, 1);
+        assert!(figures
+            .iter()
+            .any(|f| f.name == "particles/cpu/integrate+bounce/1000" && f.value > 0.0));
+        assert!(figures
+            .iter()
+            .any(|f| f.name == "particles/cpu/integrate+bounce+gravity+drag+attractor/1000"));
+        let json = serde_json::to_value(&figures).unwrap();
+        assert_eq!(json[0]["unit"], "Msteps/s");
+    }
+}
