@@ -111,6 +111,18 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "target/kata/grade")]
         summary: PathBuf,
     },
+    /// Print benchmark figures: the CPU particle reference per effect set, beside the GPU time of
+    /// the ex5 solution's steps (build with --release for representative figures).
+    Bench {
+        /// Print a JSON array of {name, value, unit}.
+        #[arg(long)]
+        json: bool,
+        /// Steps per GPU measurement.
+        #[arg(long, default_value_t = 200)]
+        steps: u32,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -213,5 +225,21 @@ fn run() -> ExitCode {
             check: render.options(),
         }),
         Command::Merge { summaries, summary } => commands::batch::merge(&summaries, &summary),
+        Command::Bench {
+            json,
+            steps,
+            render,
+        } => {
+            let sizes = [10_000, 1_000_003];
+            eprintln!("measuring the CPU reference…");
+            let mut figures = commands::bench::particles(&sizes);
+            eprintln!("measuring the ex5 solution on the GPU adapter…");
+            match commands::bench::gpu_particles(&sizes, steps, &render.options()) {
+                Ok(gpu) => figures.extend(gpu),
+                Err(e) => return commands::harness_failure(&e, Format::Text),
+            }
+            commands::bench::print(&figures, json);
+            ExitCode::SUCCESS
+        }
     }
 }

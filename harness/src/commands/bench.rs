@@ -162,3 +162,83 @@ mod tests {
         assert_eq!(json[0]["unit"], "Msteps/s");
     }
 }
+
+/// Lavapipe (or `--adapter`) GPU time per step of the ex5 solution's compute pass, for the same
+/// particle counts as the CPU figures: the solution runs `steps` and `2 * steps` steps, and the
+/// difference of the two runs' times, over `steps`, is the time per step without the set-up.
+pub fn gpu_particles(
+    sizes: &[usize],
+    steps: u32,
+    options: &crate::grade::CheckOptions,
+) -> anyhow::Result<Vec<BenchFigure>> {
+    use crate::course::{CompareMode, Course, SceneSpec, SimulationMode, SimulationSpec};
+    let workspace = crate::workspace::Workspace::locate();
+    let course = Course::load()?;
+    let exercise = course.exercise("ex5")?;
+    let solution =
+        crate::submission::Submission::at(&workspace, &workspace.solutions().join("ex5"));
+    let (files, _) = solution.read(exercise);
+    let build = crate::cargo_build::build(&workspace, "ex5", &solution, &files, true)?;
+    let binary = build
+        .binary
+        .ok_or_else(|| anyhow::anyhow!("solutions/ex5 does not build"))?;
+    let scene = |count: usize, steps: u32| SceneSpec {
+        name: format!("bench-{count}-{steps}"),
+        width: 64,
+        height: 64,
+        time: 0.0,
+        points: 0.0,
+        compare: CompareMode::Points,
+        tolerance: None,
+        min_ssim: None,
+        bonus: false,
+        variant: None,
+        outputs: Vec::new(),
+        hidden: false,
+        simulation: Some(SimulationSpec {
+            particles: count as u32,
+            seed: 1,
+            case: "random".into(),
+            dt: SURVEY_DT,
+            steps,
+            effects: vec!["integrate".into(), "bounce".into()],
+            mode: SimulationMode::EndOfRun,
+            every: None,
+            points: 0.0,
+        }),
+    };
+    let mut figures = Vec::new();
+    for &count in sizes {
+        let seconds = |n: u32| -> anyhow::Result<f64> {
+            let scenes = [scene(count, n)];
+            let key = format!("bench-ex5-{count}-{n}");
+            let runs: Vec<f64> = (0..3)
+                .map(|_| {
+                    crate::grade::run_scenes(
+                        &workspace, exercise, &solution, &binary, &key, &scenes, options,
+                    )
+                    .map(|r| r.duration.as_secs_f64())
+                })
+                .collect::<anyhow::Result<_>>()?;
+            Ok(median(runs))
+        };
+        let (short, long) = (seconds(steps)?, seconds(2 * steps)?);
+        let per_step = ((long - short) / steps as f64).max(0.0);
+        figures.push(BenchFigure {
+            name: format!("particles/gpu/integrate+bounce/{count}"),
+            value: count as f64 / per_step / 1e6,
+            unit: "Msteps/s".into(),
+        });
+        figures.push(BenchFigure {
+            name: format!("particles/gpu/step-time/{count}"),
+            value: per_step * 1e3,
+            unit: "ms".into(),
+        });
+    }
+    Ok(figures)
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(|a, b| a.total_cmp(b));
+    values[values.len() / 2]
+}
