@@ -144,25 +144,6 @@ pub fn print(figures: &[BenchFigure], json: bool) {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn figures_name_every_set_and_size_and_print_as_json() {
-        // Little work per figure: a debug build runs this.
-        let figures = measure(&[1_000], 20_000, 1);
-        assert!(figures
-            .iter()
-            .any(|f| f.name == "particles/cpu/integrate+bounce/1000" && f.value > 0.0));
-        assert!(figures
-            .iter()
-            .any(|f| f.name == "particles/cpu/integrate+bounce+gravity+drag+attractor/1000"));
-        let json = serde_json::to_value(&figures).unwrap();
-        assert_eq!(json[0]["unit"], "Msteps/s");
-    }
-}
-
 /// Lavapipe (or `--adapter`) GPU time per step of the ex5 solution's compute pass, for the same
 /// particle counts as the CPU figures: the solution runs `steps` and `2 * steps` steps, and the
 /// difference of the two runs' times, over `steps`, is the time per step without the set-up.
@@ -241,4 +222,23 @@ pub fn gpu_particles(
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(|a, b| a.total_cmp(b));
     values[values.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_name_every_set_and_size_and_print_as_json() {
+        // Little work per figure: a debug build runs this.
+        let figures = measure(&[1_000], 20_000, 1);
+        assert!(figures
+            .iter()
+            .any(|f| f.name == "particles/cpu/integrate+bounce/1000" && f.value > 0.0));
+        assert!(figures
+            .iter()
+            .any(|f| f.name == "particles/cpu/integrate+bounce+gravity+drag+attractor/1000"));
+        let json = serde_json::to_value(&figures).unwrap();
+        assert_eq!(json[0]["unit"], "Msteps/s");
+    }
 }
