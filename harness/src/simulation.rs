@@ -164,8 +164,8 @@ fn failure(check: CheckResult, c: &Comparison) -> CheckResult {
     }
     for v in &c.violations {
         message.push_str(&format!(
-            " {}.",
-            serde_json::to_string(v).unwrap_or_default()
+            " {} particle(s) break the rule that {} (first: particle {}).",
+            v.count, v.rule, v.first
         ));
     }
     let mut check = check.fail(message);

@@ -91,3 +91,15 @@ fn json_report_for_swapped_channels() {
         })
     });
 }
+
+#[test]
+fn text_feedback_for_a_flipped_texture() {
+    let text = text_of("ex4", "v_flipped");
+    settings().bind(|| insta::assert_snapshot!("ex4_v_flipped_text", text));
+}
+
+#[test]
+fn text_feedback_for_a_missing_clamp() {
+    let text = text_of("ex5", "no_clamp");
+    settings().bind(|| insta::assert_snapshot!("ex5_no_clamp_text", text));
+}
