@@ -8,6 +8,7 @@
 use crate::cargo_build;
 use crate::course::{ExerciseSpec, SceneSpec};
 use crate::grade::{self, CheckOptions};
+use crate::particles::initial::SplitMix64;
 use crate::submission::Submission;
 use crate::workspace::Workspace;
 use anyhow::{bail, Context};
@@ -18,27 +19,22 @@ use std::sync::Mutex;
 /// The environment variable CI sets instead of passing `--hidden-seed`.
 pub const SEED_ENV: &str = "KATA_HIDDEN_SEED";
 
-/// SplitMix64: tiny, well-mixed and stable across platforms and Rust versions (a library RNG
-/// might change its stream between versions, which would change every hidden scene).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
+/// Draws from the course's one seeded generator ([`SplitMix64`], shared with the particle
+/// states): stable across platforms and Rust versions, so a seed always means the same scenes.
+trait Draw {
     /// A value in `0..n`.
+    fn below(&mut self, n: usize) -> usize;
+    /// A value in `lo..hi`, rounded to 0.01 s so that the report shows it exactly.
+    fn time_in(&mut self, range: (f32, f32)) -> f32;
+}
+
+impl Draw for SplitMix64 {
     fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
+        (self.next_u64() % n as u64) as usize
     }
 
-    /// A value in `lo..hi`, rounded to 0.01 s so that the report shows it exactly.
     fn time_in(&mut self, (lo, hi): (f32, f32)) -> f32 {
-        let unit = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         ((lo as f64 + unit * (hi - lo) as f64) * 100.0).round() as f32 / 100.0
     }
 }
@@ -82,7 +78,7 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 bonus: false,
                 // A particle scene keeps its physics and gets a new initial state.
                 simulation: template.simulation.clone().map(|mut sim| {
-                    sim.seed = rng.next();
+                    sim.seed = rng.next_u64();
                     sim
                 }),
                 hidden: true,
