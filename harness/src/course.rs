@@ -174,19 +174,11 @@ impl SimulationSpec {
     /// step 1: a one-step interval is where a wrong dt or bounce shows plainly, before bounces
     /// blur it, so its comparison names the cause best.
     pub fn checkpoints(&self) -> Vec<u32> {
-        match (self.mode, self.every) {
-            (SimulationMode::Lockstep, Some(k)) if k > 0 => {
-                let mut steps: Vec<u32> = std::iter::once(1)
-                    .chain((1..=self.steps / k).map(|i| i * k))
-                    .collect();
-                steps.dedup();
-                if steps.last() != Some(&self.steps) {
-                    steps.push(self.steps);
-                }
-                steps
-            }
-            _ => vec![self.steps],
+        let mut steps = crate::simulation::policy(self).mode.checkpoints(self.steps);
+        if self.mode == SimulationMode::Lockstep && steps.first() != Some(&1) {
+            steps.insert(0, 1);
         }
+        steps
     }
 
     /// The bonus effects' parameters for the listed effects (zero for the others).
