@@ -1,7 +1,7 @@
 //! The course as data: exercises, their shaders and scenes, points and hints, from `course.toml`.
 
 use anyhow::{bail, Context};
-use headless::protocol::{Frame, SceneRequest, SimulationRequest, TargetFormat};
+use headless::protocol::{Frame, PostRequest, SceneRequest, SimulationRequest, TargetFormat};
 
 /// The file holding a simulation scene's initial particles, in the run's output folder.
 pub fn initial_file(scene: &str) -> String {
@@ -18,6 +18,7 @@ const EXERCISE_FILES: &[(&str, &str)] = &[
     ("ex3.toml", include_str!("../course/ex3.toml")),
     ("ex4.toml", include_str!("../course/ex4.toml")),
     ("ex5.toml", include_str!("../course/ex5.toml")),
+    ("ex6.toml", include_str!("../course/ex6.toml")),
 ];
 
 /// Every exercise, in course order.
@@ -235,9 +236,20 @@ pub struct SceneSpec {
     /// (see `compare/facts.rs`), e.g. `["checkerboard"]`.
     #[serde(default)]
     pub outputs: Vec<String>,
+    /// For post-processing scenes (Exercise 6): the passes the framework runs, in order (see
+    /// `headless::post`). Only these are built; an empty chain builds none.
+    #[serde(default)]
+    pub chain: Vec<String>,
+    /// Points for each pass of `chain`, graded on its own output (`stage:SCENE:PASS`).
+    #[serde(default)]
+    pub stage_points: f64,
     /// Derived from a hidden seed rather than listed in course.toml.
     #[serde(skip)]
     pub hidden: bool,
+    /// Run the chain without grading its passes one by one (`bless`, which is making the
+    /// references the isolated passes would be fed).
+    #[serde(skip)]
+    pub chained_only: bool,
 }
 
 impl SceneSpec {
@@ -261,6 +273,26 @@ impl SceneSpec {
                 checkpoints: sim.checkpoints(),
                 effects: sim.effect_params(),
             }),
+            post: (!self.chain.is_empty()).then(|| PostRequest {
+                chain: self.chain.clone(),
+                isolate: self.grades_stages(),
+            }),
+        }
+    }
+
+    /// Whether each pass of the chain is graded on its own: for the public scenes, whose
+    /// passes have references (a hidden scene is graded on its final image only).
+    pub fn grades_stages(&self) -> bool {
+        !self.chain.is_empty() && !self.hidden && !self.chained_only
+    }
+
+    /// The reference name of a pass's output: `SCENE.PASS`, except the last pass's, which is
+    /// the scene's image itself (`SCENE`).
+    pub fn stage_reference(&self, pass: usize) -> String {
+        if pass + 1 == self.chain.len() {
+            self.name.clone()
+        } else {
+            format!("{}.{}", self.name, self.chain[pass])
         }
     }
 }
@@ -307,6 +339,25 @@ impl Course {
                     CompareMode::Ssim => scene.min_ssim.is_some(),
                     CompareMode::Points => scene.simulation.is_some(),
                 };
+                for (i, pass) in scene.chain.iter().enumerate() {
+                    if headless::post::entry_point(pass).is_none() {
+                        let known: Vec<&str> =
+                            headless::post::PASSES.iter().map(|(p, _)| *p).collect();
+                        bail!(
+                            "course.toml: {}/{}: unknown pass `{pass}`; the passes are {}",
+                            ex.id,
+                            scene.name,
+                            known.join(", ")
+                        );
+                    }
+                    if scene.chain[..i].contains(pass) {
+                        bail!(
+                            "course.toml: {}/{}: pass `{pass}` is listed twice",
+                            ex.id,
+                            scene.name
+                        );
+                    }
+                }
                 if !ok {
                     bail!(
                         "course.toml: {}/{}: `colour` needs `tolerance`, `ssim` needs `min_ssim`, \

@@ -82,7 +82,8 @@ pub fn run_scenes(
             .map(|s| s.request(exercise.target_format))
             .collect(),
     };
-    let inputs = simulation_inputs(scenes)?;
+    let mut inputs = simulation_inputs(scenes)?;
+    inputs.extend(isolated_inputs(workspace, exercise, scenes)?);
     let run = runner::run(binary, &request, &inputs, &work_dir, options.timeout)?;
     let mut adapter = None;
     if let Some(response) = &run.response {
@@ -130,6 +131,31 @@ fn simulation_inputs(scenes: &[SceneSpec]) -> anyhow::Result<Vec<(String, Vec<u8
             ))
         })
         .collect()
+}
+
+/// The inputs of the passes graded on their own (Exercise 6): for every pass after the first,
+/// the reference's output of the pass before, as raw RGBA rows.
+fn isolated_inputs(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    scenes: &[SceneSpec],
+) -> anyhow::Result<Vec<(String, Vec<u8>)>> {
+    let staged: Vec<&SceneSpec> = scenes.iter().filter(|s| s.grades_stages()).collect();
+    if staged.is_empty() {
+        return Ok(Vec::new());
+    }
+    let references = References::open(&workspace.reference())?;
+    let mut inputs = Vec::new();
+    for scene in staged {
+        for (k, pass) in scene.chain.iter().enumerate().skip(1) {
+            let image = references.load(&exercise.id, &scene.stage_reference(k - 1))?;
+            inputs.push((
+                headless::post::input_file(&scene.name, pass),
+                image.into_raw(),
+            ));
+        }
+    }
+    Ok(inputs)
 }
 
 /// Grades one submission of one exercise. An `Err` is the harness's own failure (exit 2);
@@ -195,6 +221,7 @@ pub fn check(
             let out_dir = workspace.kata().join("out").join(&key);
             checks.extend(grade_scenes(
                 workspace,
+                references,
                 exercise,
                 &scenes,
                 &rendered.images,
@@ -593,8 +620,10 @@ fn submission_location(location: &str, submission: &Submission) -> String {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn grade_scenes(
     workspace: &Workspace,
+    references: &References,
     exercise: &ExerciseSpec,
     scenes: &[SceneSpec],
     images: &[SceneImage],
@@ -617,6 +646,13 @@ fn grade_scenes(
                 }
                 if let Some(sim) = &scene.simulation {
                     checks.push(crate::simulation::grade(scene, sim, None));
+                }
+                if scene.grades_stages() {
+                    for pass in &scene.chain {
+                        checks.push(
+                            stage_check(scene, pass).fail("Not graded: the scene did not render."),
+                        );
+                    }
                 }
                 continue;
             }
@@ -666,7 +702,16 @@ fn grade_scenes(
             check.artifacts =
                 write_artifacts(workspace, out_dir, &scene.name, actual, &expected[i])?;
         }
+        let stages = if scene.grades_stages() {
+            grade_stages(workspace, references, exercise, scene, produced, out_dir)?
+        } else {
+            Vec::new()
+        };
+        if !scene.chain.is_empty() && !check.passed {
+            check = explain_chain(check, scene, &stages);
+        }
         checks.push(check);
+        checks.extend(stages);
         if let Some(sim) = &scene.simulation {
             checks.push(crate::simulation::grade(
                 scene,
@@ -683,6 +728,121 @@ fn grade_scenes(
                 produced.outputs.get(name).map(Vec::as_slice),
             ));
         }
+    }
+    Ok(checks)
+}
+
+/// A pass of a post-processing chain, graded on its own.
+fn stage_check(scene: &SceneSpec, pass: &str) -> CheckResult {
+    let bonus = if scene.bonus { "bonus " } else { "" };
+    let mut check = CheckResult::new(
+        format!("stage:{}:{pass}", scene.name),
+        format!("{bonus}pass {pass} of scene {}", scene.name),
+        scene.stage_points,
+    );
+    check.bonus = scene.bonus;
+    check
+}
+
+/// A post-processing scene's final image failed: say which passes are to blame, from their own
+/// checks, instead of the single-image diagnoses (which know triangles, not filters).
+fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) -> CheckResult {
+    let score = check
+        .metrics
+        .iter()
+        .find(|m| m.name == "ssim")
+        .map(|m| format!("SSIM {:.4}", m.value))
+        .unwrap_or_else(|| "the SSIM".to_string());
+    let needs = scene.min_ssim.unwrap_or(0.95);
+    let failing: Vec<String> = stages
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| c.name.rsplit(':').next().unwrap_or(&c.name).to_string())
+        .collect();
+    let chain = scene.chain.join(" -> ");
+    let (why, hint) = if scene.hidden {
+        (
+            "This hidden scene grades the final image only; the public scenes grade each pass."
+                .to_string(),
+            "Fix the passes the public scenes name first; a pass that reads its texture size from a constant instead of textureDimensions fails only at other sizes.".to_string(),
+        )
+    } else if failing.is_empty() {
+        (
+            "Every pass matches the reference when run on its own, so they disagree only when chained."
+                .to_string(),
+            "Each pass must sample `source` (the pass before; composite calls it bloom_texture) and only composite and threshold sample `scene_texture`.".to_string(),
+        )
+    } else {
+        (
+            format!(
+                "The passes that fail on their own (below): {}.",
+                failing.join(", ")
+            ),
+            "Fix the first failing pass first: each is graded on the reference's input, so its feedback holds whatever the others do.".to_string(),
+        )
+    };
+    let mut check = check.fail(format!(
+        "The final image of the chain {chain} differs from the reference: {score} over the drawn area, needs {needs}. {why}"
+    ));
+    check.hints = vec![hint];
+    check.diagnosis = Some("chain_differs".to_string());
+    check
+}
+
+/// Grades each pass of a scene's chain on the output it made from the reference's input.
+fn grade_stages(
+    workspace: &Workspace,
+    references: &References,
+    exercise: &ExerciseSpec,
+    scene: &SceneSpec,
+    produced: &SceneOutput,
+    out_dir: &std::path::Path,
+) -> anyhow::Result<Vec<CheckResult>> {
+    let reference = |name: &str| references.load(&exercise.id, name);
+    let framework_scene = reference(&format!("{}.scene", scene.name))?;
+    let mut checks = Vec::new();
+    for (k, pass) in scene.chain.iter().enumerate() {
+        let check = stage_check(scene, pass);
+        let stem = format!("{}.{pass}", scene.name);
+        let actual = match produced.outputs.get(pass) {
+            None => {
+                checks.push(check.fail(
+                    "The pass's output did not come back: the program must run the chain with \
+                     headless::post::run() (src/main.rs as shipped).",
+                ));
+                continue;
+            }
+            Some(bytes) => match images::from_raw(scene.width, scene.height, bytes.clone()) {
+                Ok(image) => image,
+                Err(e) => {
+                    checks.push(
+                        check
+                            .fail(format!("The pass's output is malformed: {e}."))
+                            .diagnose("malformed_output"),
+                    );
+                    continue;
+                }
+            },
+        };
+        let expected = reference(&scene.stage_reference(k))?;
+        let input = if k == 0 {
+            framework_scene.clone()
+        } else {
+            reference(&scene.stage_reference(k - 1))?
+        };
+        let inputs = crate::compare::post::StageInputs {
+            scene: &framework_scene,
+            input: &input,
+        };
+        let min_ssim = scene.min_ssim.unwrap_or(0.95);
+        let mut check =
+            crate::compare::post::grade(check, pass, &actual, &expected, &inputs, min_ssim);
+        if check.passed {
+            remove_artifacts(out_dir, &stem);
+        } else {
+            check.artifacts = write_artifacts(workspace, out_dir, &stem, &actual, &expected)?;
+        }
+        checks.push(check);
     }
     Ok(checks)
 }

@@ -75,6 +75,9 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 min_ssim: template.min_ssim,
                 outputs: template.outputs.clone(),
                 variant: template.variant.clone(),
+                chain: template.chain.clone(),
+                stage_points: 0.0,
+                chained_only: true,
                 bonus: false,
                 // A particle scene keeps its physics and gets a new initial state.
                 simulation: template.simulation.clone().map(|mut sim| {

@@ -141,7 +141,57 @@ impl Gpu {
     /// exist before it runs anything, so this only fires when run by hand.
     pub fn wgsl(&self, file: &str) -> String {
         let path = self.shader_dir.join(file);
-        std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("cannot read shader {}: {e}", path.display()))
+        let source = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read shader {}: {e}", path.display()));
+        local_arrays_as_var(&source)
+    }
+}
+
+/// Declares function-local `let` arrays as `var` instead, the one change made to a student's
+/// WGSL before it reaches wgpu (their file is never written; the harness validates the file
+/// as written).
+///
+/// Why: on Mesa 22.3.6's lavapipe, the grader's GPU, a `let` array indexed with a loop variable
+/// (the course's own blur, section 16: `let weights = array<f32, 5>(...)` read as
+/// `weights[i]`) loses the device while the pipeline compiles, so correct course code could not
+/// be graded. Declared `var`, the same code compiles and runs (measured: headless/tests/
+/// post_chain.rs). The change cannot alter meaning: a `let` is never assigned, so a `var`
+/// that is never assigned holds the same values, and every line keeps its number.
+pub fn local_arrays_as_var(source: &str) -> String {
+    let mut out = String::with_capacity(source.len());
+    for line in source.split_inclusive('\n') {
+        let indent = line.len() - line.trim_start().len();
+        let rest = &line[indent..];
+        let is_let_array = rest.starts_with("let ")
+            && rest.split_once('=').is_some_and(|(_, value)| {
+                let value = value.trim_start();
+                value.starts_with("array<") || value.starts_with("array(")
+            });
+        if is_let_array && indent > 0 {
+            out.push_str(&line[..indent]);
+            out.push_str("var ");
+            out.push_str(&rest[4..]);
+        } else {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::local_arrays_as_var;
+
+    #[test]
+    fn only_local_let_arrays_become_var_and_lines_keep_their_numbers() {
+        let source = "fn f() -> f32 {\n    let weights = array<f32, 2>(0.5, 0.5);\n    \
+                      let n = arrayLength(&b);\n    let x = 1.0;\n    return weights[0];\n}\n";
+        let out = local_arrays_as_var(source);
+        assert_eq!(
+            out,
+            "fn f() -> f32 {\n    var weights = array<f32, 2>(0.5, 0.5);\n    \
+             let n = arrayLength(&b);\n    let x = 1.0;\n    return weights[0];\n}\n"
+        );
+        assert_eq!(out.lines().count(), source.lines().count());
     }
 }

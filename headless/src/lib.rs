@@ -7,6 +7,7 @@
 
 pub mod gpu;
 pub mod particles;
+pub mod post;
 pub mod protocol;
 mod runner;
 pub mod target;

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Bumped whenever [`Request`] or [`Response`] changes shape.
-pub const PROTOCOL_VERSION: u32 = 2;
+pub const PROTOCOL_VERSION: u32 = 3;
 
 /// The environment variable that carries the request file's path to the child.
 pub const REQUEST_ENV: &str = "KATA_REQUEST";
@@ -70,6 +70,24 @@ pub struct SceneRequest {
     /// For a particle simulation (Exercise 5): what to simulate.
     #[serde(default)]
     pub simulation: Option<SimulationRequest>,
+    /// For a post-processing scene (Exercise 6): the passes to run.
+    #[serde(default)]
+    pub post: Option<PostRequest>,
+}
+
+/// A post-processing chain to run (Exercise 6): the framework draws its own scene into a
+/// texture, then runs the student's fragment shaders as full-screen passes, in this order, the
+/// last one into the target. See `headless::post`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PostRequest {
+    /// Pass names in order (`threshold`, `blur_h`, `blur_v`, `composite`, `vignette`).
+    pub chain: Vec<String>,
+    /// Run every pass after the first once more on its own, fed from the file
+    /// `SCENE.PASS.input.rgba` (the reference's output of the pass before), and report that as
+    /// the pass's output: so a wrong threshold does not make a correct blur look wrong.
+    /// Without it each pass's output is the chained one.
+    #[serde(default)]
+    pub isolate: bool,
 }
 
 /// A particle simulation to run: the initial state, the steps, and when to read it back.

@@ -17,7 +17,8 @@ static LAST_PANIC: Mutex<Option<(String, Option<String>)>> = Mutex::new(None);
 
 /// What draws one scene into a target: the student's code, run under `catch_unwind`. Returns
 /// the named outputs it wrote besides the image.
-type Drawer = fn(&Gpu, &SceneRequest, &Target, &Path) -> std::io::Result<Vec<OutputFile>>;
+pub(crate) type Drawer =
+    fn(&Gpu, &SceneRequest, &Target, &Path) -> std::io::Result<Vec<OutputFile>>;
 
 /// The `main` of every exercise: `fn main() -> ExitCode { headless::run::<MyExercise>() }`.
 ///
@@ -32,7 +33,7 @@ pub fn run_simulation<S: Simulation>() -> ExitCode {
     serve(draw_simulation::<S>)
 }
 
-fn serve(draw: Drawer) -> ExitCode {
+pub(crate) fn serve(draw: Drawer) -> ExitCode {
     let Some(request_path) = std::env::var_os(REQUEST_ENV) else {
         eprintln!(
             "This is a shader-kata exercise: the grader runs it and renders it offscreen.\n\
@@ -148,7 +149,7 @@ fn panicked(gpu_errors: Vec<String>) -> SceneOutcome {
 }
 
 /// Writes one named output of a scene and describes it.
-fn write_output(
+pub(crate) fn write_output(
     output_dir: &Path,
     scene: &str,
     name: &str,

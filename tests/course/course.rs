@@ -3,7 +3,7 @@
 
 use crate::support::{check, harness, harness_with_env};
 
-const EXERCISES: [&str; 5] = ["ex1", "ex2", "ex3", "ex4", "ex5"];
+const EXERCISES: [&str; 6] = ["ex1", "ex2", "ex3", "ex4", "ex5", "ex6"];
 
 #[test]
 fn every_solution_scores_full_marks() {
@@ -53,6 +53,12 @@ fn every_stub_fails_and_names_what_is_missing() {
             "missing_length_guard",
             "arrayLength",
         ),
+        (
+            "ex6",
+            "stage:bloom:threshold",
+            "threshold_keeps_dark",
+            "keeps the dark pixels",
+        ),
     ];
     for (ex, name, diagnosis, words) in expected {
         let run = harness(&["check", ex, "--format", "json", "-q"]);
@@ -71,10 +77,18 @@ fn every_stub_fails_and_names_what_is_missing() {
 fn stubs_have_todo_markers_and_the_course_has_hints() {
     let root = crate::support::root();
     for ex in EXERCISES {
-        let main =
-            std::fs::read_to_string(root.join("exercises").join(ex).join("src/main.rs")).unwrap();
+        // The marker is in the Rust or, for the exercises whose Rust the framework owns
+        // (ex6), in the WGSL.
+        let dir = root.join("exercises").join(ex);
+        let mut text = std::fs::read_to_string(dir.join("src/main.rs")).unwrap();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "wgsl") {
+                text.push_str(&std::fs::read_to_string(path).unwrap());
+            }
+        }
         assert!(
-            main.contains(&format!("TODO({ex})")),
+            text.contains(&format!("TODO({ex})")),
             "{ex} stub has no TODO({ex}) marker"
         );
     }

@@ -103,3 +103,9 @@ fn text_feedback_for_a_missing_clamp() {
     let text = text_of("ex5", "no_clamp");
     settings().bind(|| insta::assert_snapshot!("ex5_no_clamp_text", text));
 }
+
+#[test]
+fn text_feedback_for_a_one_sided_blur() {
+    let text = text_of("ex6", "blur_one_sided");
+    settings().bind(|| insta::assert_snapshot!("ex6_blur_one_sided_text", text));
+}

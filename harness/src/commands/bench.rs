@@ -175,6 +175,9 @@ pub fn gpu_particles(
         bonus: false,
         variant: None,
         outputs: Vec::new(),
+        chain: Vec::new(),
+        stage_points: 0.0,
+        chained_only: false,
         hidden: false,
         simulation: Some(SimulationSpec {
             particles: count as u32,

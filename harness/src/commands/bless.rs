@@ -58,13 +58,24 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
             bail!("cannot bless {id}: the solution does not build:\n{first}");
         };
         let key = grade::output_label(&workspace, exercise, &submission);
+        // A chain's passes are blessed from the chained run: these are the references the
+        // isolated passes are fed when grading.
+        let scenes: Vec<_> = exercise
+            .scenes
+            .iter()
+            .cloned()
+            .map(|mut s| {
+                s.chained_only = true;
+                s
+            })
+            .collect();
         let rendered = grade::run_scenes(
             &workspace,
             exercise,
             &submission,
             &binary,
             &key,
-            &exercise.scenes,
+            &scenes,
             options,
         )?;
         let adapter = rendered
@@ -78,23 +89,64 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
                 })?;
                 continue;
             }
-            let image = image.map(|o| o.image).map_err(|check| {
+            let output = image.map_err(|check| {
                 anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
             })?;
+            for (name, stage) in stage_images(scene, &output)? {
+                let change = references.bless(id, &name, &stage, &adapter)?;
+                println!(
+                    "reference/{}  {}",
+                    relative_path(id, &name),
+                    describe(change)
+                );
+            }
+            let image = output.image;
             let change = references.bless(id, &scene.name, &image, &adapter)?;
-            let what = match change {
-                BlessChange::New => "new".to_string(),
-                BlessChange::Unchanged => "unchanged".to_string(),
-                BlessChange::Changed { ssim: Some(s) } => {
-                    format!("changed (SSIM {s:.6} against the old reference)")
-                }
-                BlessChange::Changed { ssim: None } => "changed".to_string(),
-            };
-            println!("reference/{}  {what}", relative_path(id, &scene.name));
+            println!(
+                "reference/{}  {}",
+                relative_path(id, &scene.name),
+                describe(change)
+            );
         }
         println!("blessed {id} on {} ({})", adapter.name, adapter.driver_info);
     }
     references.save()?;
     println!("wrote reference/{}", crate::reference::MANIFEST_FILE);
     Ok(())
+}
+
+/// What blessing did to one reference, in words.
+fn describe(change: BlessChange) -> String {
+    match change {
+        BlessChange::New => "new".to_string(),
+        BlessChange::Unchanged => "unchanged".to_string(),
+        BlessChange::Changed { ssim: Some(s) } => {
+            format!("changed (SSIM {s:.6} against the old reference)")
+        }
+        BlessChange::Changed { ssim: None } => "changed".to_string(),
+    }
+}
+
+/// A post-processing scene's stage references (Exercise 6): the framework's scene and every
+/// pass's output but the last (which is the scene's image), by reference name.
+fn stage_images(
+    scene: &crate::course::SceneSpec,
+    output: &grade::SceneOutput,
+) -> anyhow::Result<Vec<(String, image::RgbaImage)>> {
+    if scene.chain.is_empty() {
+        return Ok(Vec::new());
+    }
+    let image = |stage: &str| -> anyhow::Result<image::RgbaImage> {
+        let bytes = output
+            .outputs
+            .get(stage)
+            .with_context(|| format!("the solution's {} returned no {stage} output", scene.name))?;
+        crate::images::from_raw(scene.width, scene.height, bytes.clone())
+            .map_err(|e| anyhow::anyhow!("the solution's {} {stage} output: {e}", scene.name))
+    };
+    let mut stages = vec![(format!("{}.scene", scene.name), image("scene")?)];
+    for (k, pass) in scene.chain.iter().enumerate().take(scene.chain.len() - 1) {
+        stages.push((scene.stage_reference(k), image(pass)?));
+    }
+    Ok(stages)
 }

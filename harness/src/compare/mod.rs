@@ -5,6 +5,7 @@ pub mod diagnose;
 pub mod facts;
 pub mod picture;
 pub mod points;
+pub mod post;
 pub mod texture;
 
 use image::{Rgba, RgbaImage};
