@@ -18,6 +18,7 @@ const EXERCISE_FILES: &[(&str, &str)] = &[
     ("ex3.toml", include_str!("../course/ex3.toml")),
     ("ex4.toml", include_str!("../course/ex4.toml")),
     ("ex5.toml", include_str!("../course/ex5.toml")),
+    ("ex7.toml", include_str!("../course/ex7.toml")),
 ];
 
 /// Every exercise, in course order.

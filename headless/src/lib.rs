@@ -9,6 +9,7 @@ pub mod gpu;
 pub mod particles;
 pub mod protocol;
 mod runner;
+pub mod sdf;
 pub mod target;
 
 pub use gpu::{AdapterChoice, Gpu, GpuError};

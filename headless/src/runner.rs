@@ -17,7 +17,8 @@ static LAST_PANIC: Mutex<Option<(String, Option<String>)>> = Mutex::new(None);
 
 /// What draws one scene into a target: the student's code, run under `catch_unwind`. Returns
 /// the named outputs it wrote besides the image.
-type Drawer = fn(&Gpu, &SceneRequest, &Target, &Path) -> std::io::Result<Vec<OutputFile>>;
+pub(crate) type Drawer =
+    fn(&Gpu, &SceneRequest, &Target, &Path) -> std::io::Result<Vec<OutputFile>>;
 
 /// The `main` of every exercise: `fn main() -> ExitCode { headless::run::<MyExercise>() }`.
 ///
@@ -32,7 +33,9 @@ pub fn run_simulation<S: Simulation>() -> ExitCode {
     serve(draw_simulation::<S>)
 }
 
-fn serve(draw: Drawer) -> ExitCode {
+/// The request loop every `main` runs, with the scene drawer of its kind of exercise (also
+/// `crate::sdf::run`, whose Rust is the framework's).
+pub(crate) fn serve(draw: Drawer) -> ExitCode {
     let Some(request_path) = std::env::var_os(REQUEST_ENV) else {
         eprintln!(
             "This is a shader-kata exercise: the grader runs it and renders it offscreen.\n\
