@@ -646,6 +646,7 @@ fn grade_scenes(
                 let ctx = picture::PictureContext {
                     exercise: &exercise.id,
                     min_ssim: scene.min_ssim.unwrap_or(0.95),
+                    variant: scene.variant.as_deref(),
                     animated: exercise.animated,
                     first_scene,
                 };

@@ -5,6 +5,7 @@ pub mod diagnose;
 pub mod facts;
 pub mod picture;
 pub mod points;
+pub mod sdf;
 pub mod texture;
 
 use image::{Rgba, RgbaImage};

@@ -17,6 +17,8 @@ pub struct PictureContext<'a> {
     pub exercise: &'a str,
     /// The pass mark.
     pub min_ssim: f64,
+    /// The scene's variant (`frame.variant`): exercise 7's placement of the glyph.
+    pub variant: Option<&'a str>,
     /// The exercise animates with time (a mirrored shape then means a reversed rotation).
     pub animated: bool,
     /// For animated exercises: the student's image of the first scene, when this is another
@@ -57,19 +59,41 @@ pub fn grade(
     let whole = ssim_rgb(actual, expected)
         .map(|s| s.score())
         .unwrap_or(f64::NAN);
-    let check = with_metrics(check, &score, ctx.min_ssim).metric("ssim_whole_image", whole);
+    let mut check = with_metrics(check, &score, ctx.min_ssim).metric("ssim_whole_image", whole);
+    // Exercise 7 also grades the anti-aliasing band's width (compare/sdf.rs).
+    let bands = super::sdf::measure(ctx.exercise, ctx.variant, actual, expected);
+    if let Some(b) = bands {
+        check = check
+            .metric("edge_band_px", b.actual)
+            .metric("edge_band_px_reference", b.expected);
+    }
     let s = score.score();
-    if s >= ctx.min_ssim {
+    let bands_hold = bands.is_none_or(|b| b.holds());
+    if s >= ctx.min_ssim && bands_hold {
+        let edge = bands.map_or(String::new(), |b| {
+            format!(
+                " Edge {:.1} px wide (reference {:.1} px).",
+                b.actual, b.expected
+            )
+        });
         return check.pass(format!(
-            "Matches the reference: SSIM {s:.4} over the drawn area (needs {:.2}).",
+            "Matches the reference: SSIM {s:.4} over the drawn area (needs {:.2}).{edge}",
             ctx.min_ssim
         ));
     }
-    let headline = format!(
-        "Differs from the reference: SSIM {s:.4} over the drawn area, needs {:.2} (red {:.3}, \
-         green {:.3}, blue {:.3}).",
-        ctx.min_ssim, score.red, score.green, score.blue
-    );
+    let headline = if s >= ctx.min_ssim {
+        format!(
+            "SSIM {s:.4} over the drawn area passes {:.2}, but the edge does not hold its \
+             quality.",
+            ctx.min_ssim
+        )
+    } else {
+        format!(
+            "Differs from the reference: SSIM {s:.4} over the drawn area, needs {:.2} (red \
+             {:.3}, green {:.3}, blue {:.3}).",
+            ctx.min_ssim, score.red, score.green, score.blue
+        )
+    };
     explain(check, &headline, actual, expected, ctx)
 }
 
@@ -104,6 +128,14 @@ fn explain(
                 "Begin a render pass on target.view (load: Clear, store: Store), draw in it, and \
                  submit the encoder with gpu.queue.submit.",
             );
+    }
+    if let Some((code, why, hint)) =
+        super::sdf::diagnose(ctx.exercise, ctx.variant, actual, expected)
+    {
+        return check
+            .fail(format!("{headline} {why}"))
+            .diagnose(code)
+            .hint(hint);
     }
     if fraction_not(actual, [first[0], first[1], first[2]], 2) == 0.0 {
         if super::close([first[0], first[1], first[2]], background, 2) {
