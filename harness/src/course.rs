@@ -303,6 +303,12 @@ impl Course {
                         scene.name
                     );
                 }
+                // Exercise 7's variants place the glyph: a typo would only show in the child.
+                if ex.id == "ex7" {
+                    if let Err(e) = headless::sdf::Placement::parse(scene.variant.as_deref()) {
+                        bail!("course.toml: {}/{}: variant: {e}", ex.id, scene.name);
+                    }
+                }
                 let ok = match scene.compare {
                     CompareMode::Colour => scene.tolerance.is_some(),
                     CompareMode::Ssim => scene.min_ssim.is_some(),

@@ -3,7 +3,7 @@
 
 use crate::support::{check, harness, harness_with_env};
 
-const EXERCISES: [&str; 5] = ["ex1", "ex2", "ex3", "ex4", "ex5"];
+const EXERCISES: [&str; 6] = ["ex1", "ex2", "ex3", "ex4", "ex5", "ex7"];
 
 #[test]
 fn every_solution_scores_full_marks() {
@@ -53,6 +53,12 @@ fn every_stub_fails_and_names_what_is_missing() {
             "missing_length_guard",
             "arrayLength",
         ),
+        (
+            "ex7",
+            "scene:small",
+            "nothing_drawn",
+            "fs_fill returns alpha 0",
+        ),
     ];
     for (ex, name, diagnosis, words) in expected {
         let run = harness(&["check", ex, "--format", "json", "-q"]);
@@ -71,12 +77,20 @@ fn every_stub_fails_and_names_what_is_missing() {
 fn stubs_have_todo_markers_and_the_course_has_hints() {
     let root = crate::support::root();
     for ex in EXERCISES {
-        let main =
-            std::fs::read_to_string(root.join("exercises").join(ex).join("src/main.rs")).unwrap();
-        assert!(
-            main.contains(&format!("TODO({ex})")),
-            "{ex} stub has no TODO({ex}) marker"
-        );
+        // The marker is in src/main.rs, or in the shaders where the Rust is the framework's
+        // (ex7: headless::sdf).
+        let folder = root.join("exercises").join(ex);
+        let marked = std::fs::read_dir(&folder)
+            .unwrap()
+            .map(|entry| entry.unwrap().path())
+            .filter(|path| path.extension().is_some_and(|e| e == "wgsl"))
+            .chain([folder.join("src/main.rs")])
+            .any(|path| {
+                std::fs::read_to_string(path)
+                    .unwrap()
+                    .contains(&format!("TODO({ex})"))
+            });
+        assert!(marked, "{ex} stub has no TODO({ex}) marker");
     }
     let run = harness(&["list"]);
     assert_eq!(run.code(), 0, "{}", run.explain());

@@ -102,3 +102,8 @@ fn ex4_fixtures() {
 fn ex5_fixtures() {
     run_fixtures("ex5");
 }
+
+#[test]
+fn ex7_fixtures() {
+    run_fixtures("ex7");
+}

@@ -103,3 +103,15 @@ fn text_feedback_for_a_missing_clamp() {
     let text = text_of("ex5", "no_clamp");
     settings().bind(|| insta::assert_snapshot!("ex5_no_clamp_text", text));
 }
+
+#[test]
+fn text_feedback_for_a_fixed_sdf_band() {
+    let text = text_of("ex7", "fixed_band");
+    settings().bind(|| insta::assert_snapshot!("ex7_fixed_band_text", text));
+}
+
+#[test]
+fn text_feedback_for_swapped_outline_thresholds() {
+    let text = text_of("ex7", "outline_swapped");
+    settings().bind(|| insta::assert_snapshot!("ex7_outline_swapped_text", text));
+}

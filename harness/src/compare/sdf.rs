@@ -329,3 +329,79 @@ fn rgb(p: &image::Rgba<u8>) -> [u8; 3] {
 fn bytes(colour: [f32; 4]) -> [u8; 3] {
     [0, 1, 2].map(|c| (colour[c] * 255.0).round() as u8)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Rgba;
+
+    /// A 64x64 image of a disc of radius 20 px with a linear coverage ramp `ramp` px wide,
+    /// blended as the Rgba8Unorm target blends; `inverted` swaps inside and outside.
+    fn disc(ramp: f64, inverted: bool) -> RgbaImage {
+        let bg = [26.0, 26.0, 38.0];
+        let fill = bytes(FILL).map(f64::from);
+        RgbaImage::from_fn(64, 64, |x, y| {
+            let d = 20.0 - (x as f64 + 0.5 - 32.0).hypot(y as f64 + 0.5 - 32.0);
+            let mut a = if ramp == 0.0 {
+                (d >= 0.0) as u8 as f64
+            } else {
+                (d / ramp + 0.5).clamp(0.0, 1.0)
+            };
+            if inverted {
+                a = 1.0 - a;
+            }
+            let c = |i: usize| (bg[i] + a * (fill[i] - bg[i])).round() as u8;
+            Rgba([c(0), c(1), c(2), 255])
+        })
+    }
+
+    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
+        diagnose("ex7", Some("effect=fill scale=0.75"), actual, expected).map(|d| d.0)
+    }
+
+    #[test]
+    fn the_band_is_measured_in_pixels_across_the_edge() {
+        for ramp in [1.5, 3.0, 6.0] {
+            let b = measure("ex7", None, &disc(ramp, false), &disc(1.5, false)).unwrap();
+            // The partly covered share of a linear ramp is 1 - 2 * PARTIAL of it.
+            let want = ramp * (1.0 - 2.0 * PARTIAL);
+            assert!((b.actual - want).abs() < 0.1 * want, "{ramp}: {b:?}");
+        }
+        let hard = measure("ex7", None, &disc(0.0, false), &disc(1.5, false)).unwrap();
+        assert_eq!(hard.actual, 0.0);
+    }
+
+    #[test]
+    fn each_mistake_gets_its_code() {
+        let reference = disc(1.5, false);
+        assert_eq!(code(&disc(0.0, false), &reference), Some("hard_edge"));
+        assert_eq!(code(&disc(6.0, false), &reference), Some("fixed_band"));
+        assert_eq!(code(&disc(0.5, false), &reference), Some("fixed_band"));
+        assert_eq!(code(&disc(1.5, true), &reference), Some("edge_inverted"));
+        assert_eq!(code(&disc(1.2, false), &reference), None);
+        let background = RgbaImage::from_pixel(64, 64, Rgba([26, 26, 38, 255]));
+        assert_eq!(code(&background, &reference), Some("nothing_drawn"));
+    }
+
+    #[test]
+    fn the_message_names_the_width_and_the_size() {
+        let (_, why, hint) = diagnose(
+            "ex7",
+            Some("scale=7.03125"),
+            &disc(14.0, false),
+            &disc(1.5, false),
+        )
+        .unwrap();
+        assert!(why.contains("px wide at 450 px across"), "{why}");
+        assert!(why.contains("grows with the glyph"), "{why}");
+        assert!(hint.contains("fwidth"), "{hint}");
+    }
+
+    #[test]
+    fn other_exercises_and_the_outline_have_no_band() {
+        let (a, e) = (disc(6.0, false), disc(1.5, false));
+        assert!(measure("ex4", None, &a, &e).is_none());
+        assert!(measure("ex7", Some("effect=outline"), &a, &e).is_none());
+        assert!(diagnose("ex2", None, &a, &e).is_none());
+    }
+}
