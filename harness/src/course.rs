@@ -19,6 +19,7 @@ const EXERCISE_FILES: &[(&str, &str)] = &[
     ("ex4.toml", include_str!("../course/ex4.toml")),
     ("ex5.toml", include_str!("../course/ex5.toml")),
     ("ex6.toml", include_str!("../course/ex6.toml")),
+    ("ex7.toml", include_str!("../course/ex7.toml")),
 ];
 
 /// Every exercise, in course order.
@@ -333,6 +334,12 @@ impl Course {
                         ex.id,
                         scene.name
                     );
+                }
+                // Exercise 7's variants place the glyph: a typo would only show in the child.
+                if ex.id == "ex7" {
+                    if let Err(e) = headless::sdf::Placement::parse(scene.variant.as_deref()) {
+                        bail!("course.toml: {}/{}: variant: {e}", ex.id, scene.name);
+                    }
                 }
                 let ok = match scene.compare {
                     CompareMode::Colour => scene.tolerance.is_some(),

@@ -10,6 +10,7 @@ pub mod particles;
 pub mod post;
 pub mod protocol;
 mod runner;
+pub mod sdf;
 pub mod target;
 
 pub use gpu::{AdapterChoice, Gpu, GpuError};

@@ -33,6 +33,8 @@ pub fn run_simulation<S: Simulation>() -> ExitCode {
     serve(draw_simulation::<S>)
 }
 
+/// The request loop every `main` runs, with the scene drawer of its kind of exercise (also
+/// `crate::sdf::run`, whose Rust is the framework's).
 pub(crate) fn serve(draw: Drawer) -> ExitCode {
     let Some(request_path) = std::env::var_os(REQUEST_ENV) else {
         eprintln!(

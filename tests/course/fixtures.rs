@@ -107,3 +107,8 @@ fn ex5_fixtures() {
 fn ex6_fixtures() {
     run_fixtures("ex6");
 }
+
+#[test]
+fn ex7_fixtures() {
+    run_fixtures("ex7");
+}

@@ -109,3 +109,15 @@ fn text_feedback_for_a_one_sided_blur() {
     let text = text_of("ex6", "blur_one_sided");
     settings().bind(|| insta::assert_snapshot!("ex6_blur_one_sided_text", text));
 }
+
+#[test]
+fn text_feedback_for_a_fixed_sdf_band() {
+    let text = text_of("ex7", "fixed_band");
+    settings().bind(|| insta::assert_snapshot!("ex7_fixed_band_text", text));
+}
+
+#[test]
+fn text_feedback_for_swapped_outline_thresholds() {
+    let text = text_of("ex7", "outline_swapped");
+    settings().bind(|| insta::assert_snapshot!("ex7_outline_swapped_text", text));
+}

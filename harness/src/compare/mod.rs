@@ -6,6 +6,7 @@ pub mod facts;
 pub mod picture;
 pub mod points;
 pub mod post;
+pub mod sdf;
 pub mod texture;
 
 use image::{Rgba, RgbaImage};
