@@ -11,6 +11,7 @@ pub mod diagnostic;
 pub mod grade;
 pub mod hidden;
 pub mod images;
+pub mod markers;
 pub mod metric;
 pub mod particles;
 pub mod progress;

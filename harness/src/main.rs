@@ -123,6 +123,12 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Instructor tools for the course itself: `dev check` grades the course, `dev mark` puts
+    /// solution markers where a stub differs from its solution.
+    Dev {
+        #[command(subcommand)]
+        command: DevCommand,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -132,6 +138,29 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+    },
+}
+
+/// `harness dev …`.
+#[derive(Subcommand)]
+enum DevCommand {
+    /// Grade the course: layout, references and manifest, stub/solution drift, TODO markers,
+    /// hints, every stub fails and every solution passes.
+    Check {
+        /// Only the checks that read files (no builds, no renders).
+        #[arg(long)]
+        no_grading: bool,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Insert `// kata:solution begin/end` markers into solutions where their stubs differ.
+    Mark {
+        /// Exercise ids.
+        #[arg(required = true)]
+        exercises: Vec<String>,
+        /// Write the markers (without it, only show what would change).
+        #[arg(long)]
+        yes: bool,
     },
 }
 
@@ -207,6 +236,12 @@ fn run() -> ExitCode {
         }
         Command::List => commands::list::run(),
         Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
+        Command::Dev { command } => match command {
+            DevCommand::Check { no_grading, render } => {
+                commands::dev::run_check(&render.options(), !no_grading)
+            }
+            DevCommand::Mark { exercises, yes } => commands::dev::mark::run(&exercises, yes),
+        },
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
         Command::Grade {
             exercise,

@@ -15,12 +15,16 @@ struct VertexOutput {
 @vertex
 fn vs_main(in: VertexInput) -> VertexOutput {
     var out: VertexOutput;
+    // kata:solution begin
     out.clip_position = vec4f(in.position, 1.0);
     out.color = in.color;
+    // kata:solution end
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+    // kata:solution begin
     return vec4f(in.color, 1.0);
+    // kata:solution end
 }

@@ -5,6 +5,7 @@ struct Particle {
     velocity: vec2<f32>,
 }
 
+// kata:solution begin
 // The bonus scenes' effects (all zero in the course's own scenes).
 struct Effects {
     gravity: f32,
@@ -13,16 +14,20 @@ struct Effects {
     attractor_strength: f32,
 }
 
+// kata:solution end
 @group(0) @binding(0)
 var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(1)
 var<uniform> delta_time: f32;
+// kata:solution begin
 @group(0) @binding(2)
 var<uniform> effects: Effects;
+// kata:solution end
 
 @compute @workgroup_size(64)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
+    // kata:solution begin
     // 10,000 particles dispatch 157 groups of 64: the last 48 invocations have no particle.
     if i >= arrayLength(&particles) {
         return;
@@ -48,4 +53,5 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
         p.position.y = clamp(p.position.y, -1.0, 1.0);
     }
     particles[i] = p;
+    // kata:solution end
 }

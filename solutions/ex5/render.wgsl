@@ -3,7 +3,9 @@
 
 @vertex
 fn vs_render(@location(0) position: vec2<f32>) -> @builtin(position) vec4<f32> {
+    // kata:solution begin
     return vec4f(position, 0.0, 1.0);
+    // kata:solution end
 }
 
 @fragment

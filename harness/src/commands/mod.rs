@@ -6,6 +6,7 @@ pub mod bench;
 pub mod bless;
 pub mod check;
 pub mod compare;
+pub mod dev;
 pub mod list;
 
 use crate::render::Format;

@@ -1,4 +1,8 @@
 //! Exercise 1 (course section 5): clear the target to cornflower blue.
+//!
+//! The grader gives you an offscreen `Target` instead of a window surface: render into
+//! `target.view` where the course renders into the surface texture's view.
+//! Grade your work with `cargo run -p harness -- check ex1`.
 
 use headless::{Exercise, Frame, Gpu, Target};
 use std::process::ExitCode;
@@ -12,6 +16,7 @@ impl Exercise for ClearScreen {
     }
 
     fn render(&mut self, gpu: &Gpu, target: &Target, _frame: &Frame) {
+        // kata:solution begin
         // Create a command encoder to record GPU commands
         let mut encoder = gpu
             .device
@@ -42,6 +47,7 @@ impl Exercise for ClearScreen {
         }
         // Submit the commands to the GPU
         gpu.queue.submit(std::iter::once(encoder.finish()));
+        // kata:solution end
     }
 }
 

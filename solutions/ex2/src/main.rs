@@ -1,7 +1,15 @@
 //! Exercise 2 (course section 9): draw a coloured triangle.
+//!
+//! Red at the top (0.0, 0.5), green at the bottom left (-0.5, -0.5), blue at the bottom right
+//! (0.5, -0.5), on a dark grey (0.1, 0.1, 0.1) background. The grader gives you an offscreen
+//! `Target`: use `target.format` where the course uses `config.format`, and `target.view` where
+//! it uses the surface texture's view. Load the shader with `gpu.wgsl("shader.wgsl")` where the
+//! course writes `include_str!("shader.wgsl")`: the grader reads it at run time, so a WGSL-only
+//! edit needs no rebuild. Grade your work with `cargo run -p harness -- check ex2`.
 
 use headless::{Exercise, Frame, Gpu, Target};
 use std::process::ExitCode;
+// kata:solution begin
 use wgpu::util::DeviceExt;
 
 // Vertex data structure — must match the shader's VertexInput
@@ -11,7 +19,9 @@ struct Vertex {
     position: [f32; 3],
     color: [f32; 3],
 }
+// kata:solution end
 
+// kata:solution begin
 impl Vertex {
     /// Describe the memory layout for the GPU.
     fn layout() -> wgpu::VertexBufferLayout<'static> {
@@ -33,7 +43,9 @@ impl Vertex {
         }
     }
 }
+// kata:solution end
 
+// kata:solution begin
 // Three vertices forming a coloured triangle
 #[rustfmt::skip]
 const VERTICES: &[Vertex] = &[
@@ -43,13 +55,17 @@ const VERTICES: &[Vertex] = &[
 ];
 
 /// What the course keeps in `GpuState` besides the device: the pipeline and the vertex buffer.
+// kata:solution end
 struct Triangle {
+    // kata:solution begin
     pipeline: wgpu::RenderPipeline,
     vertex_buffer: wgpu::Buffer,
+    // kata:solution end
 }
 
 impl Exercise for Triangle {
     fn new(gpu: &Gpu, target: &Target) -> Self {
+        // kata:solution begin
         let device = &gpu.device;
         // Create the shader module from WGSL source
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -105,9 +121,11 @@ impl Exercise for Triangle {
             pipeline,
             vertex_buffer,
         }
+        // kata:solution end
     }
 
     fn render(&mut self, gpu: &Gpu, target: &Target, _frame: &Frame) {
+        // kata:solution begin
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -133,6 +151,7 @@ impl Exercise for Triangle {
             pass.draw(0..3, 0..1); // 3 vertices, 1 instance
         }
         gpu.queue.submit(std::iter::once(encoder.finish()));
+        // kata:solution end
     }
 }
 

@@ -1,4 +1,9 @@
 //! Exercise 3 (course section 10): animate the triangle with a time uniform.
+//!
+//! This starts as Exercise 2's solution. Add the time uniform buffer, its bind group layout and
+//! bind group, put the layout in the pipeline layout, write `frame.time` (seconds, supplied by
+//! the grader) into the buffer every frame and bind the group. The grader renders at several
+//! fixed times. Grade your work with `cargo run -p harness -- check ex3`.
 
 use headless::{Exercise, Frame, Gpu, Target};
 use std::process::ExitCode;
@@ -42,12 +47,16 @@ const VERTICES: &[Vertex] = &[
     Vertex { position: [0.5, -0.5, 0.0], color: [0.0, 0.0, 1.0] }, // bottom-right — blue
 ];
 
+// kata:solution begin
 /// Exercise 2's pipeline and vertex buffer, plus the time uniform and its bind group.
+// kata:solution end
 struct AnimatedTriangle {
     pipeline: wgpu::RenderPipeline,
     vertex_buffer: wgpu::Buffer,
+    // kata:solution begin
     time_buffer: wgpu::Buffer,
     time_bind_group: wgpu::BindGroup,
+    // kata:solution end
 }
 
 impl Exercise for AnimatedTriangle {
@@ -57,6 +66,7 @@ impl Exercise for AnimatedTriangle {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("Triangle Shader"),
             source: wgpu::ShaderSource::Wgsl(gpu.wgsl("shader.wgsl").into()),
+            // kata:solution begin
         });
         // Create the uniform buffer (4 bytes for one f32)
         let time_buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -78,7 +88,9 @@ impl Exercise for AnimatedTriangle {
                 },
                 count: None,
             }],
+            // kata:solution end
         });
+        // kata:solution begin
         // Create the bind group
         let time_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("Time Bind Group"),
@@ -89,13 +101,18 @@ impl Exercise for AnimatedTriangle {
             }],
         });
         // Update the pipeline layout to include our bind group
+        // kata:solution end
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            // kata:solution begin
             label: Some("Animated Pipeline Layout"),
             bind_group_layouts: &[&bind_group_layout],
+            // kata:solution end
             push_constant_ranges: &[],
         });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            // kata:solution begin
             label: Some("Animated Triangle Pipeline"),
+            // kata:solution end
             layout: Some(&pipeline_layout),
             vertex: wgpu::VertexState {
                 module: &shader,
@@ -136,15 +153,19 @@ impl Exercise for AnimatedTriangle {
         AnimatedTriangle {
             pipeline,
             vertex_buffer,
+            // kata:solution begin
             time_buffer,
             time_bind_group,
+            // kata:solution end
         }
     }
 
+    // kata:solution begin
     fn render(&mut self, gpu: &Gpu, target: &Target, frame: &Frame) {
         // The grader supplies the time; the course computes it with `start_time.elapsed()`.
         gpu.queue
             .write_buffer(&self.time_buffer, 0, bytemuck::cast_slice(&[frame.time]));
+        // kata:solution end
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -166,7 +187,9 @@ impl Exercise for AnimatedTriangle {
                 ..Default::default()
             });
             pass.set_pipeline(&self.pipeline);
+            // kata:solution begin
             pass.set_bind_group(0, &self.time_bind_group, &[]); // group 0
+                                                                // kata:solution end
             pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
             pass.draw(0..3, 0..1); // 3 vertices, 1 instance
         }

@@ -1,14 +1,19 @@
 //! Exercise 4 (course section 12): render a textured quad.
 //!
+// kata:solution begin
 //! The course's code, on the grader's offscreen `Target`. Besides the course's quad, the grader's
 //! bonus scenes ask for the section's two challenges through `frame.variant`: `linear-filter`
 //! (the quad enlarged to ±0.9, sampled with Linear filtering) and `repeat` (UVs from 0 to 3 with
 //! the Repeat address mode).
+// kata:solution end
 
 use headless::{Exercise, Frame, Gpu, Target};
 use std::process::ExitCode;
+// kata:solution begin
 use wgpu::util::DeviceExt;
+// kata:solution end
 
+// kata:solution begin
 // Vertex data structure — must match the shader's VertexInput
 #[repr(C)]
 #[derive(Copy, Clone, bytemuck::Pod, bytemuck::Zeroable)]
@@ -16,7 +21,9 @@ struct Vertex {
     position: [f32; 3],
     uv: [f32; 2],
 }
+// kata:solution end
 
+// kata:solution begin
 impl Vertex {
     /// Describe the memory layout for the GPU: position at offset 0, uv at offset 12.
     fn layout() -> wgpu::VertexBufferLayout<'static> {
@@ -56,7 +63,9 @@ const VERTICES: &[Vertex] = &[
 /// the cell's column plus row is even, dark grey (80) elsewhere, opaque.
 // The course's code as printed (`% 2 == 0`, not `is_multiple_of(2)`).
 #[allow(clippy::manual_is_multiple_of)]
+// kata:solution end
 fn make_checkerboard(width: u32, height: u32, cell_size: u32) -> Vec<u8> {
+    // kata:solution begin
     let mut pixels = Vec::with_capacity((width * height * 4) as usize);
     for y in 0..height {
         for x in 0..width {
@@ -69,22 +78,28 @@ fn make_checkerboard(width: u32, height: u32, cell_size: u32) -> Vec<u8> {
         }
     }
     pixels
+    // kata:solution end
 }
 
+// kata:solution begin
 /// What the course keeps in `GpuState`: the pipeline, the quad and its texture's bind group;
 /// the view and layout again for the challenges, and the checkerboard's bytes for the grader.
+// kata:solution end
 struct TexturedQuad {
+    // kata:solution begin
     pipeline: wgpu::RenderPipeline,
     vertex_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     bind_group_layout: wgpu::BindGroupLayout,
     texture_view: wgpu::TextureView,
+    // kata:solution end
     /// What `make_checkerboard(256, 256, 32)` returned: the grader checks these bytes.
     checkerboard: Vec<u8>,
 }
 
 impl Exercise for TexturedQuad {
     fn new(gpu: &Gpu, target: &Target) -> Self {
+        // kata:solution begin
         let device = &gpu.device;
         let queue = &gpu.queue;
         // Create the shader module from WGSL source
@@ -213,9 +228,11 @@ impl Exercise for TexturedQuad {
             texture_view,
             checkerboard: tex_data,
         }
+        // kata:solution end
     }
 
     fn render(&mut self, gpu: &Gpu, target: &Target, frame: &Frame) {
+        // kata:solution begin
         // A bonus scene names one of the course's challenges; it gets its own quad and sampler.
         let challenge = frame
             .variant
@@ -252,11 +269,14 @@ impl Exercise for TexturedQuad {
             pass.draw(0..6, 0..1); // 6 vertices = 2 triangles = 1 quad
         }
         gpu.queue.submit(std::iter::once(encoder.finish()));
+        // kata:solution end
     }
 
     fn output(&mut self, _gpu: &Gpu, name: &str) -> Option<Vec<u8>> {
+        // The grader checks make_checkerboard's bytes as a fact of their own: keep this.
         (name == "checkerboard").then(|| self.checkerboard.clone())
     }
+    // kata:solution begin
 }
 
 impl TexturedQuad {
@@ -340,6 +360,7 @@ fn texture_bind_group(
             },
         ],
     })
+    // kata:solution end
 }
 
 fn main() -> ExitCode {

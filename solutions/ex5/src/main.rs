@@ -1,24 +1,39 @@
 //! Exercise 5 (course section 15): a particle simulation in a compute shader.
+//!
+//! The grader chooses the initial particles and passes them to `new`; it calls `step` once per
+//! time step and reads your particle buffer back at checkpoints (through its own compute copy:
+//! STORAGE | VERTEX is all the buffer needs), comparing it with a CPU simulation; then it calls
+//! `render` and checks that every particle shows as a point where its position says.
+//! Shaders: compute.wgsl (`cs_main`, bindings 0 and 1 as the course) and render.wgsl
+//! (`vs_render`, `fs_render`; draw with PointList, the particle buffer as the vertex buffer).
+//! Grade your work with `cargo run -p harness -- check ex5`.
 
 use headless::{Effects, Gpu, Particle, Simulation, Target};
 use std::process::ExitCode;
+// kata:solution begin
 use wgpu::util::DeviceExt;
+// kata:solution end
 
+// kata:solution begin
 /// Invocations per workgroup: must match `@workgroup_size(64)` in compute.wgsl.
 const WORKGROUP_SIZE: u32 = 64;
 
 /// The compute pipeline that steps the particles and the render pipeline that draws them, with
 /// the one buffer they share.
+// kata:solution end
 struct Particles {
+    // kata:solution begin
     count: u32,
     particle_buffer: wgpu::Buffer,
     dt_buffer: wgpu::Buffer,
     compute_pipeline: wgpu::ComputePipeline,
     compute_bind_group: wgpu::BindGroup,
     render_pipeline: wgpu::RenderPipeline,
+    // kata:solution end
 }
 
 impl Simulation for Particles {
+    // kata:solution begin
     fn new(gpu: &Gpu, target: &Target, particles: &[Particle], effects: &Effects) -> Self {
         let device = &gpu.device;
         // STORAGE for the compute shader, VERTEX for the render pass: one buffer, no copies.
@@ -119,9 +134,11 @@ impl Simulation for Particles {
             compute_bind_group,
             render_pipeline,
         }
+        // kata:solution end
     }
 
     fn step(&mut self, gpu: &Gpu, dt: f32) {
+        // kata:solution begin
         gpu.queue
             .write_buffer(&self.dt_buffer, 0, bytemuck::bytes_of(&dt));
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -133,9 +150,11 @@ impl Simulation for Particles {
             cpass.dispatch_workgroups(self.count.div_ceil(WORKGROUP_SIZE), 1, 1);
         }
         gpu.queue.submit(std::iter::once(encoder.finish()));
+        // kata:solution end
     }
 
     fn render(&mut self, gpu: &Gpu, target: &Target) {
+        // kata:solution begin
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let mut rpass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -155,10 +174,13 @@ impl Simulation for Particles {
             rpass.draw(0..self.count, 0..1);
         }
         gpu.queue.submit(std::iter::once(encoder.finish()));
+        // kata:solution end
     }
 
     fn particle_buffer(&self) -> &wgpu::Buffer {
+        // kata:solution begin
         &self.particle_buffer
+        // kata:solution end
     }
 }
 
