@@ -106,7 +106,7 @@ pub fn run_scenes(
 
 /// A scene's reference image; particle scenes (graded from the submission's own buffer) have
 /// none and get an empty placeholder.
-fn expected_image(
+pub fn expected_image(
     references: &References,
     exercise: &str,
     scene: &SceneSpec,
@@ -593,7 +593,10 @@ fn submission_location(location: &str, submission: &Submission) -> String {
     }
 }
 
-fn grade_scenes(
+/// Grades rendered scenes against their expected images: one scene check per scene, each
+/// followed by its simulation and output checks. Failing scenes get their images in `out_dir`.
+/// Public for `diff`, which shows these same verdicts and metrics beside the images.
+pub fn grade_scenes(
     workspace: &Workspace,
     exercise: &ExerciseSpec,
     scenes: &[SceneSpec],

@@ -8,6 +8,7 @@ pub mod commands;
 pub mod compare;
 pub mod course;
 pub mod diagnostic;
+pub mod diff;
 pub mod grade;
 pub mod hidden;
 pub mod images;

@@ -2,8 +2,10 @@
 //! lavapipe renders. One test binary (ripgrep style); fixtures are described in `support.rs`.
 
 mod batch;
+mod browser;
 mod classroom;
 mod course;
+mod diff;
 mod fixtures;
 mod snapshots;
 mod support;

@@ -7,6 +7,7 @@ pub mod bless;
 pub mod check;
 pub mod compare;
 pub mod dev;
+pub mod diff;
 pub mod list;
 
 use crate::render::Format;
