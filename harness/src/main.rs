@@ -74,11 +74,15 @@ enum Command {
     },
     /// List the exercises with their status.
     List,
-    /// Render the solutions and write them as references (instructors).
+    /// Render the solutions and, after showing what would change, write them as references
+    /// (instructors).
     Bless {
         /// Exercise ids.
         #[arg(required = true)]
         exercises: Vec<String>,
+        /// Write the references without asking (otherwise: ask on a terminal, refuse elsewhere).
+        #[arg(long)]
+        yes: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -120,6 +124,17 @@ enum Command {
         /// Steps per GPU measurement.
         #[arg(long, default_value_t = 200)]
         steps: u32,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Write an HTML report of a submission beside the solution and the references: images,
+    /// heatmaps, metrics, buffer differences and the source diff (instructors).
+    Diff {
+        /// Exercise id, e.g. ex2.
+        exercise: String,
+        /// The folder to compare (default: exercises/EX).
+        #[arg(long, value_name = "DIR")]
+        submission: Option<PathBuf>,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -235,7 +250,16 @@ fn run() -> ExitCode {
             commands::check::run(&exercises, &source, format, &render.options())
         }
         Command::List => commands::list::run(),
-        Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
+        Command::Bless {
+            exercises,
+            yes,
+            render,
+        } => commands::bless::run(&exercises, &render.options(), yes),
+        Command::Diff {
+            exercise,
+            submission,
+            render,
+        } => commands::diff::run(&exercise, submission.as_deref(), &render.options()),
         Command::Dev { command } => match command {
             DevCommand::Check { no_grading, render } => {
                 commands::dev::run_check(&render.options(), !no_grading)

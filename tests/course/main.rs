@@ -2,9 +2,11 @@
 //! lavapipe renders. One test binary (ripgrep style); fixtures are described in `support.rs`.
 
 mod batch;
+mod bless;
 mod browser;
 mod classroom;
 mod course;
+mod dev;
 mod diff;
 mod fixtures;
 mod snapshots;

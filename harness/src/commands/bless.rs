@@ -1,34 +1,101 @@
-//! `bless EX`: render the solution and write its outputs as the references, saying what changed.
-//! Nothing else ever writes `reference/`.
+//! `bless EX…`: render the solution and write its outputs as the references. Before anything is
+//! written it shows what would change: per reference `new`, `unchanged` or `changed` with the
+//! SSIM and the pixels that differ from the committed one, and a diff report (new render beside
+//! the committed reference, with a heatmap) under `target/kata/diff/`. It writes only with
+//! `--yes`, or after a y/N confirmation when stdin is a terminal; otherwise it exits 1 saying to
+//! rerun with `--yes`. Nothing else ever writes `reference/`.
 
-use super::{harness_failure, PASSED};
+use super::{harness_failure, NOT_PASSED, PASSED};
 use crate::cargo_build;
-use crate::course::Course;
+use crate::course::{CompareMode, Course};
 use crate::diagnostic::Severity;
+use crate::diff::{heatmap, DiffReport, Picture, SceneDiff};
 use crate::grade::{self, CheckOptions};
-use crate::reference::{relative_path, BlessChange, References};
+use crate::reference::{relative_path, sha256_hex, ReferenceEntry, References, MANIFEST_FILE};
 use crate::render::Format;
 use crate::submission::Submission;
 use crate::wgsl;
 use crate::workspace::Workspace;
 use anyhow::{bail, Context};
+use headless::protocol::AdapterReport;
+use image::RgbaImage;
+use std::io::{BufRead, IsTerminal, Write};
 use std::process::ExitCode;
 
-/// Blesses the given exercises.
-pub fn run(exercises: &[String], options: &CheckOptions) -> ExitCode {
-    match bless_all(exercises, options) {
+/// One reference as the solution renders it now.
+struct Pending {
+    exercise: String,
+    scene: String,
+    image: RgbaImage,
+    adapter: AdapterReport,
+    /// The file or its manifest entry would change.
+    changes: bool,
+}
+
+/// Blesses the given exercises; `yes` writes without asking.
+pub fn run(exercises: &[String], options: &CheckOptions, yes: bool) -> ExitCode {
+    let workspace = Workspace::locate();
+    let pending = match preview(&workspace, exercises, options) {
+        Ok(p) => p,
+        Err(e) => return harness_failure(&e, Format::Text),
+    };
+    let changing = pending.iter().filter(|p| p.changes).count();
+    if changing == 0 {
+        println!("nothing to write: every reference and its manifest entry is unchanged");
+        return ExitCode::from(PASSED);
+    }
+    let go = yes || (std::io::stdin().is_terminal() && confirm(changing));
+    if !go {
+        println!(
+            "nothing written: {changing} reference(s) would change. Look at the report above, \
+             then rerun with --yes to write them (`cargo run -p harness -- bless {} --yes`)",
+            exercises.join(" ")
+        );
+        return ExitCode::from(NOT_PASSED);
+    }
+    match write(&workspace, &pending) {
         Ok(()) => ExitCode::from(PASSED),
         Err(e) => harness_failure(&e, Format::Text),
     }
 }
 
-fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()> {
-    let workspace = Workspace::locate();
-    let course = Course::load()?;
+/// Asks on the terminal; anything but y/yes is no.
+fn confirm(changing: usize) -> bool {
+    print!("write {changing} reference(s) and reference/{MANIFEST_FILE}? [y/N] ");
+    let _ = std::io::stdout().flush();
+    let mut answer = String::new();
+    if std::io::stdin().lock().read_line(&mut answer).is_err() {
+        return false;
+    }
+    matches!(answer.trim().to_ascii_lowercase().as_str(), "y" | "yes")
+}
+
+fn write(workspace: &Workspace, pending: &[Pending]) -> anyhow::Result<()> {
     let mut references = References::open(&workspace.reference())?;
+    for p in pending {
+        references.bless(&p.exercise, &p.scene, &p.image, &p.adapter)?;
+    }
+    references.save()?;
+    println!(
+        "wrote {} reference(s) and reference/{MANIFEST_FILE}",
+        pending.iter().filter(|p| p.changes).count()
+    );
+    Ok(())
+}
+
+/// Renders every exercise's solution and prints, per reference, what blessing would change,
+/// with a diff report per exercise. Writes nothing under `reference/`.
+fn preview(
+    workspace: &Workspace,
+    exercises: &[String],
+    options: &CheckOptions,
+) -> anyhow::Result<Vec<Pending>> {
+    let course = Course::load()?;
+    let references = References::open(&workspace.reference())?;
+    let mut pending = Vec::new();
     for id in exercises {
         let exercise = course.exercise(id)?;
-        let submission = Submission::at(&workspace, &workspace.solutions().join(id));
+        let submission = Submission::at(workspace, &workspace.solutions().join(id));
         let (files, missing) = submission.read(exercise);
         if let Some(d) = missing.first() {
             bail!("cannot bless {id}: {}", d.message);
@@ -47,7 +114,7 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
                 );
             }
         }
-        let build = cargo_build::build(&workspace, id, &submission, &files, options.quiet)?;
+        let build = cargo_build::build(workspace, id, &submission, &files, options.quiet)?;
         let Some(binary) = build.binary else {
             let first = build
                 .diagnostics
@@ -57,9 +124,9 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
                 .unwrap_or_default();
             bail!("cannot bless {id}: the solution does not build:\n{first}");
         };
-        let key = grade::output_label(&workspace, exercise, &submission);
+        let key = grade::output_label(workspace, exercise, &submission);
         let rendered = grade::run_scenes(
-            &workspace,
+            workspace,
             exercise,
             &submission,
             &binary,
@@ -70,9 +137,10 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
         let adapter = rendered
             .adapter
             .context("the solution's run reported no adapter")?;
+        let mut scenes = Vec::new();
         for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
             // Particle scenes are graded from the submission's own buffer: no reference image.
-            if scene.compare == crate::course::CompareMode::Points {
+            if scene.compare == CompareMode::Points {
                 image.map_err(|check| {
                     anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
                 })?;
@@ -81,20 +149,136 @@ fn bless_all(exercises: &[String], options: &CheckOptions) -> anyhow::Result<()>
             let image = image.map(|o| o.image).map_err(|check| {
                 anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
             })?;
-            let change = references.bless(id, &scene.name, &image, &adapter)?;
-            let what = match change {
-                BlessChange::New => "new".to_string(),
-                BlessChange::Unchanged => "unchanged".to_string(),
-                BlessChange::Changed { ssim: Some(s) } => {
-                    format!("changed (SSIM {s:.6} against the old reference)")
-                }
-                BlessChange::Changed { ssim: None } => "changed".to_string(),
+            let relative = relative_path(id, &scene.name);
+            let png = crate::images::png_bytes(&image)?;
+            let entry = ReferenceEntry {
+                exercise: id.clone(),
+                scene: scene.name.clone(),
+                width: image.width(),
+                height: image.height(),
+                sha256: sha256_hex(&png),
+                adapter: adapter.clone(),
+                wgpu: crate::WGPU_VERSION.to_string(),
             };
-            println!("reference/{}  {what}", relative_path(id, &scene.name));
+            let old_bytes = std::fs::read(workspace.reference().join(&relative)).ok();
+            let old = old_bytes
+                .as_deref()
+                .and_then(|b| image::load_from_memory(b).ok())
+                .map(|i| i.to_rgba8());
+            let same_file = old_bytes.as_deref().map(sha256_hex) == Some(entry.sha256.clone());
+            let same_entry = references.manifest().references.get(&relative) == Some(&entry);
+            let (what, diff) = describe(&image, old.as_ref(), same_file, same_entry);
+            println!("reference/{relative}  {what}");
+            scenes.push(scene_diff(&scene.name, &what, image.clone(), old, diff));
+            pending.push(Pending {
+                exercise: id.clone(),
+                scene: scene.name.clone(),
+                image,
+                adapter: adapter.clone(),
+                changes: !(same_file && same_entry),
+            });
         }
-        println!("blessed {id} on {} ({})", adapter.name, adapter.driver_info);
+        println!(
+            "rendered {id} on {} ({})",
+            adapter.name, adapter.driver_info
+        );
+        if !scenes.is_empty() {
+            let report = DiffReport {
+                title: format!(
+                    "bless {id}: the solution's render against the committed references"
+                ),
+                summary: vec![format!(
+                    "Rendered {} on {} ({}); nothing under reference/ has been written yet.",
+                    submission.display, adapter.name, adapter.driver_info
+                )],
+                scenes,
+                sources: Vec::new(),
+            };
+            let path = super::diff::write(workspace, &format!("bless-{id}"), &report)?;
+            println!("report: {}", path.display());
+        }
     }
-    references.save()?;
-    println!("wrote reference/{}", crate::reference::MANIFEST_FILE);
-    Ok(())
+    Ok(pending)
+}
+
+/// What blessing one scene would do, in words, and the metrics for the report.
+fn describe(
+    new: &RgbaImage,
+    old: Option<&RgbaImage>,
+    same_file: bool,
+    same_entry: bool,
+) -> (String, Vec<(String, String)>) {
+    let Some(old) = old else {
+        return ("new".into(), Vec::new());
+    };
+    let mut metrics = Vec::new();
+    let ssim = crate::metric::ssim::ssim_rgb(old, new)
+        .map(|s| s.score())
+        .ok();
+    if let Some(s) = ssim {
+        metrics.push((
+            "SSIM against the committed reference (lowest channel)".into(),
+            format!("{s:.6}"),
+        ));
+    }
+    let (_, stats) = heatmap::heatmap(new, old);
+    metrics.push((
+        "pixels differing from the committed reference".into(),
+        format!(
+            "{} of {} (largest channel difference {} levels)",
+            stats.differing, stats.total, stats.max
+        ),
+    ));
+    let what = match (same_file, same_entry, ssim) {
+        (true, true, _) => "unchanged".to_string(),
+        (true, false, _) => {
+            "unchanged image; its manifest entry (adapter or wgpu version) would be updated"
+                .to_string()
+        }
+        (false, _, Some(s)) => format!(
+            "changed (SSIM {s:.6} against the committed reference; {} of {} pixels differ)",
+            stats.differing, stats.total
+        ),
+        (false, _, None) => format!(
+            "changed (size {}x{} instead of {}x{})",
+            new.width(),
+            new.height(),
+            old.width(),
+            old.height()
+        ),
+    };
+    (what, metrics)
+}
+
+fn scene_diff(
+    name: &str,
+    what: &str,
+    new: RgbaImage,
+    old: Option<RgbaImage>,
+    metrics: Vec<(String, String)>,
+) -> SceneDiff {
+    let verdict = what.split([' ', ';']).next().unwrap_or(what).to_string();
+    let mut pictures = vec![];
+    match old {
+        Some(old) => {
+            let (map, _) = heatmap::heatmap(&new, &old);
+            pictures.push(Picture::new("new render (solution)", new));
+            pictures.push(Picture::new("committed reference", old));
+            pictures.push(Picture::new("difference", map));
+        }
+        None => {
+            pictures.push(Picture::new("new render (solution)", new));
+            pictures.push(Picture::absent("committed reference", "none yet"));
+        }
+    }
+    SceneDiff {
+        name: name.to_string(),
+        title: format!("reference/…/{name}.png"),
+        verdict,
+        message: what.to_string(),
+        pictures,
+        metrics,
+        checks: Vec::new(),
+        buffers: Vec::new(),
+    }
 }

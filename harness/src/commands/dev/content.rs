@@ -73,3 +73,24 @@ pub fn check_hints(exercise: &ExerciseSpec) -> Vec<Finding> {
     }
     findings
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::course::Course;
+
+    #[test]
+    fn missing_blank_and_repeated_hints_are_findings() {
+        let course = Course::load().unwrap();
+        let mut ex = course.exercise("ex2").unwrap().clone();
+        assert!(check_hints(&ex).is_empty(), "the course's own hints pass");
+        ex.hints = vec!["a".into(), " ".into(), "a".into()];
+        let messages: Vec<String> = check_hints(&ex).into_iter().map(|f| f.message).collect();
+        assert_eq!(
+            messages,
+            ["hint 2 is blank", "hint 3 repeats an earlier one"]
+        );
+        ex.hints.clear();
+        assert!(check_hints(&ex)[0].message.contains("declares no hints"));
+    }
+}

@@ -1,0 +1,116 @@
+//! `harness bless`: what would change is shown first (per reference and as a diff report), and
+//! nothing is written without `--yes` (stdin is no terminal here, so there is no prompt).
+//! The changed-reference cases run in a scratch workspace whose `reference/` is a copy and
+//! whose other folders link to this one (so builds are shared), via `KATA_WORKSPACE`.
+
+use crate::support::{harness_with_env, root};
+use std::path::{Path, PathBuf};
+
+/// A workspace sharing everything with this one but `reference/`, which is a copy.
+pub fn scratch_workspace(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir()
+        .join("shader-kata-workspaces")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let real = root();
+    for entry in [
+        "Cargo.toml",
+        "Cargo.lock",
+        "headless",
+        "harness",
+        "exercises",
+        "solutions",
+        "shaders",
+        "target",
+    ] {
+        std::os::unix::fs::symlink(real.join(entry), dir.join(entry)).unwrap();
+    }
+    copy_dir(&real.join("reference"), &dir.join("reference"));
+    dir
+}
+
+/// Copies a folder tree.
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            copy_dir(&path, &to.join(entry.file_name()));
+        } else {
+            std::fs::copy(&path, to.join(entry.file_name())).unwrap();
+        }
+    }
+}
+
+fn bless(workspace: &Path, extra: &[&str]) -> crate::support::Run {
+    let mut args = vec!["bless", "ex1", "-q"];
+    args.extend(extra);
+    harness_with_env(&args, &[("KATA_WORKSPACE", workspace.to_str().unwrap())])
+}
+
+#[test]
+fn an_unchanged_reference_is_reported_and_nothing_is_written() {
+    let reference = root().join("reference");
+    let before = (
+        std::fs::read(reference.join("ex1/clear.png")).unwrap(),
+        std::fs::read(reference.join("manifest.json")).unwrap(),
+    );
+    let run = bless(&root(), &[]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert!(run.stdout().contains("reference/ex1/clear.png  unchanged"));
+    assert!(
+        run.stdout().contains("nothing to write"),
+        "{}",
+        run.explain()
+    );
+    let after = (
+        std::fs::read(reference.join("ex1/clear.png")).unwrap(),
+        std::fs::read(reference.join("manifest.json")).unwrap(),
+    );
+    assert!(
+        before == after,
+        "bless wrote reference/ with nothing to change"
+    );
+}
+
+#[test]
+fn a_changed_reference_is_shown_and_written_only_with_yes() {
+    let workspace = scratch_workspace("bless-changed");
+    let clear = workspace.join("reference/ex1/clear.png");
+    // Another exercise's image where ex1's reference belongs: what a bad bless would leave.
+    std::fs::copy(root().join("reference/ex2/triangle.png"), &clear).unwrap();
+    let tampered = std::fs::read(&clear).unwrap();
+
+    let run = bless(&workspace, &[]);
+    assert_eq!(run.code(), 1, "refused without --yes: {}", run.explain());
+    let out = run.stdout();
+    assert!(
+        out.contains("reference/ex1/clear.png  changed (SSIM 0.") && out.contains("pixels differ"),
+        "{out}"
+    );
+    assert!(out.contains("rerun with --yes"), "{out}");
+    let report = out
+        .lines()
+        .find_map(|l| l.strip_prefix("report: "))
+        .unwrap_or_else(|| panic!("no report: {out}"));
+    let html = std::fs::read_to_string(report).unwrap();
+    assert!(
+        html.contains("committed reference")
+            && html.contains("SSIM against the committed reference")
+    );
+    assert_eq!(std::fs::read(&clear).unwrap(), tampered, "nothing written");
+
+    let run = bless(&workspace, &["--yes"]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert!(
+        run.stdout().contains("wrote 1 reference(s)"),
+        "{}",
+        run.explain()
+    );
+    assert_eq!(
+        std::fs::read(&clear).unwrap(),
+        std::fs::read(root().join("reference/ex1/clear.png")).unwrap(),
+        "the solution's render is the committed reference again"
+    );
+}
