@@ -313,7 +313,14 @@ fn scene_diff(
         }
     }
     let buffers = buffer_summaries(scene, &sub, &sol);
+    // The scene fails when any of its checks does (a particle scene's image may pass while its
+    // buffer check fails).
     let (verdict, message) = match checks.first() {
+        Some(c)
+            if c.verdict == Verdict::Pass && checks.iter().any(|o| o.verdict != Verdict::Pass) =>
+        {
+            ("fail".to_string(), c.message.clone())
+        }
         Some(c) => (verdict_word(c.verdict).to_string(), c.message.clone()),
         None => match &sub {
             Err(why) => ("fail".to_string(), why.clone()),
