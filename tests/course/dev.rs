@@ -49,6 +49,13 @@ fn each_defect_of_a_course_is_found_with_its_path() {
     );
     // A stub whose TODOs were renamed.
     edit("exercises/ex1/src/main.rs", "TODO(ex1)", "NOTE(ex1)");
+    // A declared shader missing from a stub, and a reference the manifest does not list.
+    std::fs::remove_file(dir.join("exercises/ex5/render.wgsl")).unwrap();
+    edit(
+        "reference/manifest.json",
+        "\"ex3/t4.png\"",
+        "\"ex3/t4-renamed.png\"",
+    );
     // A misplaced marker in a solution.
     let shader = dir.join("solutions/ex2/shader.wgsl");
     let text = std::fs::read_to_string(&shader).unwrap();
@@ -70,6 +77,9 @@ fn each_defect_of_a_course_is_found_with_its_path() {
         "[todo] exercises/ex1/src/main.rs: has no `TODO(ex1)` comment",
         "[drift] solutions/ex2/shader.wgsl:",
         "has no `// kata:solution end`",
+        "[layout] exercises/ex5/render.wgsl: is missing",
+        "[manifest] reference/ex3/t4.png: is not in reference/manifest.json",
+        "lists ex3/t4-renamed.png, which is no image-graded scene",
     ] {
         assert!(out.contains(expected), "missing {expected:?} in:\n{out}");
     }

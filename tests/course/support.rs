@@ -16,6 +16,7 @@
 //! diagnosis = "channels_swapped"
 //! ```
 //! Any other file in the fixture folder (e.g. `src/main.rs`) replaces the base's copy.
+//! A solution base is copied without its `kata:solution` marker lines.
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -170,6 +171,16 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
         let path = entry.path();
         if path.extension().is_some_and(|e| e == "wgsl") {
             std::fs::copy(&path, dir.join(entry.file_name())).unwrap();
+        }
+    }
+    // A student's copy has no solution markers: strip them, so that fixtures (and the line
+    // numbers in their snapshots) are what a student who wrote the solution would submit.
+    if fixture.base == "solution" {
+        for path in walk(&dir) {
+            if path.extension().is_some_and(|e| e == "rs" || e == "wgsl") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                std::fs::write(&path, harness::markers::strip(&text)).unwrap();
+            }
         }
     }
     for entry in walk(&fixture_dir) {
