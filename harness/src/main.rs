@@ -74,11 +74,15 @@ enum Command {
     },
     /// List the exercises with their status.
     List,
-    /// Render the solutions and write them as references (instructors).
+    /// Render the solutions and, after showing what would change, write them as references
+    /// (instructors).
     Bless {
         /// Exercise ids.
         #[arg(required = true)]
         exercises: Vec<String>,
+        /// Write the references without asking (otherwise: ask on a terminal, refuse elsewhere).
+        #[arg(long)]
+        yes: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -123,6 +127,23 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Write an HTML report of a submission beside the solution and the references: images,
+    /// heatmaps, metrics, buffer differences and the source diff (instructors).
+    Diff {
+        /// Exercise id, e.g. ex2.
+        exercise: String,
+        /// The folder to compare (default: exercises/EX).
+        #[arg(long, value_name = "DIR")]
+        submission: Option<PathBuf>,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Instructor tools for the course itself: `dev check` grades the course, `dev mark` puts
+    /// solution markers where a stub differs from its solution.
+    Dev {
+        #[command(subcommand)]
+        command: DevCommand,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -132,6 +153,29 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+    },
+}
+
+/// `harness dev …`.
+#[derive(Subcommand)]
+enum DevCommand {
+    /// Grade the course: layout, references and manifest, stub/solution drift, TODO markers,
+    /// hints, every stub fails and every solution passes.
+    Check {
+        /// Only the checks that read files (no builds, no renders).
+        #[arg(long)]
+        no_grading: bool,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
+    /// Insert `// kata:solution begin/end` markers into solutions where their stubs differ.
+    Mark {
+        /// Exercise ids.
+        #[arg(required = true)]
+        exercises: Vec<String>,
+        /// Write the markers (without it, only show what would change).
+        #[arg(long)]
+        yes: bool,
     },
 }
 
@@ -206,7 +250,22 @@ fn run() -> ExitCode {
             commands::check::run(&exercises, &source, format, &render.options())
         }
         Command::List => commands::list::run(),
-        Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
+        Command::Bless {
+            exercises,
+            yes,
+            render,
+        } => commands::bless::run(&exercises, &render.options(), yes),
+        Command::Diff {
+            exercise,
+            submission,
+            render,
+        } => commands::diff::run(&exercise, submission.as_deref(), &render.options()),
+        Command::Dev { command } => match command {
+            DevCommand::Check { no_grading, render } => {
+                commands::dev::run_check(&render.options(), !no_grading)
+            }
+            DevCommand::Mark { exercises, yes } => commands::dev::mark::run(&exercises, yes),
+        },
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
         Command::Grade {
             exercise,

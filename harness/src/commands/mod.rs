@@ -6,6 +6,8 @@ pub mod bench;
 pub mod bless;
 pub mod check;
 pub mod compare;
+pub mod dev;
+pub mod diff;
 pub mod list;
 
 use crate::render::Format;
