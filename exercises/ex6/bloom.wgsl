@@ -4,8 +4,8 @@
 // full-screen triangle that samples the pass before through `source` (also bound as
 // `bloom_texture`, composite's name for it).
 //
-// As shipped, every pass returns its input unchanged: the grader runs them and says what each
-// one is missing. Grade with `cargo run -p harness -- check ex6`.
+// In the stub as shipped, every pass returns its input unchanged: the grader runs them and says
+// what each one is missing. Grade with `cargo run -p harness -- check ex6`.
 
 struct FullscreenInput {
     @builtin(position) position: vec4<f32>,
@@ -27,7 +27,7 @@ fn threshold(in: FullscreenInput) -> @location(0) vec4<f32> {
     return color;
 }
 
-// Stage 2, horizontal half of the separable Gaussian blur.
+// Stage 2, horizontal half: the course's 5-tap Gaussian weights, mirrored (9 taps in all).
 @fragment
 fn blur_horizontal(in: FullscreenInput) -> @location(0) vec4<f32> {
     // TODO(ex6): sum textureSample(source, samp, in.uv + offset) * weights[i] for the course's
@@ -37,14 +37,14 @@ fn blur_horizontal(in: FullscreenInput) -> @location(0) vec4<f32> {
     return textureSample(source, samp, in.uv);
 }
 
-// Stage 2, vertical half: the same weights along y.
+// Stage 2, vertical half: the same weights along y, with the texel size of the height.
 @fragment
 fn blur_vertical(in: FullscreenInput) -> @location(0) vec4<f32> {
     // TODO(ex6): blur_horizontal along y, with the texel size of the texture's height.
     return textureSample(source, samp, in.uv);
 }
 
-// Stage 3: add the blurred bright areas back onto the scene.
+// Stage 3: the blurred bright areas added back onto the scene.
 @fragment
 fn composite(in: FullscreenInput) -> @location(0) vec4<f32> {
     let scene = textureSample(scene_texture, samp, in.uv);
@@ -52,10 +52,11 @@ fn composite(in: FullscreenInput) -> @location(0) vec4<f32> {
     return scene;
 }
 
-// Bonus: a vignette darkens the edges of the screen. Multiply the colour of `source` by
-// 1.0 - smoothstep(0.2, 0.6, distance(in.uv, vec2f(0.5))), keeping its alpha.
+// Bonus: a vignette darkens the edges of the screen: full brightness within 0.2 of the centre
+// (in uv), fading to black at 0.6.
 @fragment
 fn vignette(in: FullscreenInput) -> @location(0) vec4<f32> {
-    // TODO(ex6): the bonus vignette.
+    // TODO(ex6): the bonus vignette: multiply the colour of `source` by
+    // 1.0 - smoothstep(0.2, 0.6, distance(in.uv, vec2f(0.5))), keeping its alpha.
     return textureSample(source, samp, in.uv);
 }

@@ -287,6 +287,22 @@ impl SceneSpec {
         !self.chain.is_empty() && !self.hidden && !self.chained_only
     }
 
+    /// Every reference this scene has, by name (`reference/EX/NAME.png`): none for a particle
+    /// scene (graded from its own buffer); the scene's image; and for a post-processing chain
+    /// also the framework's scene (`SCENE.scene`) and each pass's output but the last's.
+    pub fn reference_names(&self) -> Vec<String> {
+        if self.compare == CompareMode::Points {
+            return Vec::new();
+        }
+        let mut names = Vec::new();
+        if !self.chain.is_empty() {
+            names.push(format!("{}.scene", self.name));
+            names.extend((0..self.chain.len() - 1).map(|k| self.stage_reference(k)));
+        }
+        names.push(self.name.clone());
+        names
+    }
+
     /// The reference name of a pass's output: `SCENE.PASS`, except the last pass's, which is
     /// the scene's image itself (`SCENE`).
     pub fn stage_reference(&self, pass: usize) -> String {

@@ -3,6 +3,9 @@
 // (threshold -> blur_horizontal -> blur_vertical -> composite for the bloom), each drawing a
 // full-screen triangle that samples the pass before through `source` (also bound as
 // `bloom_texture`, composite's name for it).
+//
+// In the stub as shipped, every pass returns its input unchanged: the grader runs them and says
+// what each one is missing. Grade with `cargo run -p harness -- check ex6`.
 
 struct FullscreenInput {
     @builtin(position) position: vec4<f32>,
@@ -19,16 +22,19 @@ struct FullscreenInput {
 @fragment
 fn threshold(in: FullscreenInput) -> @location(0) vec4<f32> {
     let color = textureSample(scene_texture, samp, in.uv);
+    // kata:solution begin
     let brightness = dot(color.rgb, vec3f(0.2126, 0.7152, 0.0722));
     if brightness > 0.8 {
         return color;
     }
     return vec4f(0.0, 0.0, 0.0, 1.0);
+    // kata:solution end
 }
 
 // Stage 2, horizontal half: the course's 5-tap Gaussian weights, mirrored (9 taps in all).
 @fragment
 fn blur_horizontal(in: FullscreenInput) -> @location(0) vec4<f32> {
+    // kata:solution begin
     let texel_size = 1.0 / f32(textureDimensions(source).x);
     var result = vec4f(0.0);
     let weights = array<f32, 5>(0.227, 0.194, 0.122, 0.054, 0.016);
@@ -41,11 +47,13 @@ fn blur_horizontal(in: FullscreenInput) -> @location(0) vec4<f32> {
         }
     }
     return result;
+    // kata:solution end
 }
 
 // Stage 2, vertical half: the same weights along y, with the texel size of the height.
 @fragment
 fn blur_vertical(in: FullscreenInput) -> @location(0) vec4<f32> {
+    // kata:solution begin
     let texel_size = 1.0 / f32(textureDimensions(source).y);
     var result = vec4f(0.0);
     let weights = array<f32, 5>(0.227, 0.194, 0.122, 0.054, 0.016);
@@ -58,21 +66,26 @@ fn blur_vertical(in: FullscreenInput) -> @location(0) vec4<f32> {
         }
     }
     return result;
+    // kata:solution end
 }
 
 // Stage 3: the blurred bright areas added back onto the scene.
 @fragment
 fn composite(in: FullscreenInput) -> @location(0) vec4<f32> {
     let scene = textureSample(scene_texture, samp, in.uv);
+    // kata:solution begin
     let bloom = textureSample(bloom_texture, samp, in.uv);
     return scene + bloom * bloom_intensity;
+    // kata:solution end
 }
 
 // Bonus: a vignette darkens the edges of the screen: full brightness within 0.2 of the centre
 // (in uv), fading to black at 0.6.
 @fragment
 fn vignette(in: FullscreenInput) -> @location(0) vec4<f32> {
+    // kata:solution begin
     let color = textureSample(source, samp, in.uv);
     let fade = 1.0 - smoothstep(0.2, 0.6, distance(in.uv, vec2f(0.5)));
     return vec4f(color.rgb * fade, color.a);
+    // kata:solution end
 }

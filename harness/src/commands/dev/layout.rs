@@ -4,7 +4,7 @@
 //! shader) that `dev check` reports, because a stub ships to students as it is.
 
 use super::Finding;
-use crate::course::{CompareMode, Course, ExerciseSpec};
+use crate::course::{Course, ExerciseSpec};
 use std::path::Path;
 
 /// The graded source files of an exercise folder, relative to it (`src/main.rs`,
@@ -168,7 +168,8 @@ pub fn check_reference_folder(dir: &Path, course: &Course) -> Vec<Finding> {
             let graded = exercise
                 .scenes
                 .iter()
-                .any(|s| s.compare != CompareMode::Points && file == format!("{}.png", s.name));
+                .flat_map(|s| s.reference_names())
+                .any(|name| file == format!("{name}.png"));
             if !graded {
                 findings.push(Finding::new(
                     "stray",

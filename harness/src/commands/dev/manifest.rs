@@ -3,7 +3,7 @@
 //! manifest lists nothing else.
 
 use super::Finding;
-use crate::course::{CompareMode, Course};
+use crate::course::Course;
 use crate::reference::{relative_path, sha256_hex, References, MANIFEST_FILE};
 use std::path::Path;
 
@@ -23,12 +23,12 @@ pub fn check(dir: &Path, course: &Course) -> Vec<Finding> {
     let mut findings = Vec::new();
     let mut expected = Vec::new();
     for exercise in &course.exercises {
-        for scene in exercise
+        let named = exercise
             .scenes
             .iter()
-            .filter(|s| s.compare != CompareMode::Points)
-        {
-            let relative = relative_path(&exercise.id, &scene.name);
+            .flat_map(|s| s.reference_names().into_iter().map(move |n| (s, n)));
+        for (scene, name) in named {
+            let relative = relative_path(&exercise.id, &name);
             expected.push(relative.clone());
             let bless = format!("`cargo run -p harness -- bless {}`", exercise.id);
             let Some(entry) = manifest.references.get(&relative) else {
@@ -65,7 +65,7 @@ pub fn check(dir: &Path, course: &Course) -> Vec<Finding> {
             }
             if (entry.width, entry.height) != (scene.width, scene.height)
                 || (entry.exercise.as_str(), entry.scene.as_str())
-                    != (exercise.id.as_str(), scene.name.as_str())
+                    != (exercise.id.as_str(), name.as_str())
             {
                 findings.push(Finding::new(
                     "manifest",
