@@ -86,6 +86,11 @@ impl Mask {
         }
     }
 
+    /// One entry per pixel, row-major: true where drawn.
+    pub fn bits(&self) -> &[bool] {
+        &self.bits
+    }
+
     /// How many pixels were drawn.
     pub fn count(&self) -> usize {
         self.bits.iter().filter(|b| **b).count()

@@ -3,9 +3,11 @@
 pub mod colour;
 pub mod diagnose;
 pub mod facts;
+pub mod geometry;
 pub mod picture;
 pub mod points;
 pub mod texture;
+pub mod tone;
 
 use image::{Rgba, RgbaImage};
 

@@ -168,6 +168,16 @@ fn explain(
                 );
         }
     }
+    // The image undone by a flip, turn, shift or scale, or re-toned, matches: name that.
+    if let Some((code, why, hint)) =
+        super::geometry::diagnose(actual, expected, background, ctx.min_ssim)
+            .or_else(|| super::tone::diagnose(actual, expected, background, ctx.min_ssim))
+    {
+        return check
+            .fail(format!("{headline} {why}"))
+            .diagnose(code)
+            .hint(hint);
+    }
     let drawn = Mask::drawn(actual, background);
     let wanted = Mask::drawn(expected, background);
     let direct = drawn.iou(&wanted);
