@@ -466,12 +466,21 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
             outputs,
         } => {
             if !gpu_errors.is_empty() {
+                let first = crate::gpu_errors::translate_all(gpu_errors, 1);
+                let said = first
+                    .first()
+                    .map(|t| t.diagnostic.message.clone())
+                    .unwrap_or_default();
                 let mut check = check
                     .fail(format!(
                         "wgpu reported {} validation error(s) while building or drawing this \
-                         scene; the first: {}",
+                         scene; the first: {said} (wgpu: {})",
                         gpu_errors.len(),
-                        first_line_of_cause(&gpu_errors[0])
+                        first
+                            .first()
+                            .and_then(|t| t.diagnostic.original.as_deref())
+                            .map(first_line_of_cause)
+                            .unwrap_or_default()
                     ))
                     .diagnose("gpu_validation_error")
                     .hint("The full wgpu message is below; it names the call and the object (by its label) that is wrong.");
@@ -561,15 +570,12 @@ fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
     check
 }
 
+/// wgpu's errors in course language (`gpu_errors/`), follow-on errors left out; wgpu's text
+/// stays under each diagnostic's `original`.
 fn gpu_diagnostics(errors: &[String]) -> Vec<Diagnostic> {
-    errors
-        .iter()
-        .take(4)
-        .map(|e| {
-            let mut d = Diagnostic::error(first_line_of_cause(e));
-            d.original = Some(e.clone());
-            d
-        })
+    crate::gpu_errors::translate_all(errors, 4)
+        .into_iter()
+        .map(|t| t.diagnostic)
         .collect()
 }
 

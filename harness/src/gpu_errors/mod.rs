@@ -1,0 +1,191 @@
+//! wgpu's validation errors in the course's words.
+//!
+//! The child records each uncaptured wgpu error as its `Display` text (`gpu_errors` in the
+//! response): "Validation Error", then "Caused by:" and one indented line per level, the call
+//! first ("In Device::create_render_pipeline, label = 'Triangle Pipeline'") and the most
+//! specific cause last. Each rule below recognises one cause by wgpu 24.0.5's wording (pinned
+//! in the workspace), pulls out the numbers and names in it, and says what the student wrote
+//! wrong and where to change it. wgpu's own text is kept under `original`.
+//!
+//! `cases.rs` makes every one of these mistakes for real on lavapipe; the snapshot test pins
+//! what each becomes, so a wgpu upgrade that rewords a message fails a test instead of silently
+//! falling back to the raw text.
+
+#[cfg(test)]
+mod cases;
+mod rules;
+
+use crate::diagnostic::Diagnostic;
+
+/// One wgpu error, taken apart.
+#[derive(Debug, Clone)]
+pub struct Parsed {
+    /// The call that failed: `Device::create_render_pipeline`, `RenderPass::end`, ...
+    pub call: String,
+    /// The label of the object the call made, when wgpu names it (`Triangle Pipeline`).
+    pub label: Option<String>,
+    /// The cause lines below the call, outermost first.
+    pub causes: Vec<String>,
+}
+
+impl Parsed {
+    /// Splits wgpu's text into the call and its causes.
+    pub fn new(text: &str) -> Parsed {
+        let lines: Vec<&str> = text
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty() && *l != "Validation Error" && *l != "Caused by:")
+            .collect();
+        let (call, label, rest) = match lines.first() {
+            Some(first) if first.starts_with("In ") => {
+                let head = first.trim_start_matches("In ");
+                let (call, label) = match head.split_once(", label = ") {
+                    Some((c, l)) => (c, Some(l.trim_matches('\'').to_string())),
+                    None => (head, None),
+                };
+                (
+                    call.to_string(),
+                    label.filter(|l| !l.is_empty()),
+                    &lines[1..],
+                )
+            }
+            _ => (String::new(), None, &lines[..]),
+        };
+        Parsed {
+            call,
+            label,
+            causes: rest.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+
+    /// The most specific cause: wgpu's last line.
+    pub fn cause(&self) -> &str {
+        self.causes.last().map(String::as_str).unwrap_or(&self.call)
+    }
+
+    /// True when any cause line contains `needle`.
+    pub fn mentions(&self, needle: &str) -> bool {
+        self.causes.iter().any(|c| c.contains(needle))
+    }
+
+    /// The first cause line containing `needle`.
+    pub fn line(&self, needle: &str) -> Option<&str> {
+        self.causes
+            .iter()
+            .map(String::as_str)
+            .find(|c| c.contains(needle))
+    }
+}
+
+/// A translated error: a code for machines, the diagnostic for the student.
+#[derive(Debug, Clone)]
+pub struct Translated {
+    /// Stable name of the mistake (`binding_visibility`, `bytes_per_row_alignment`, ...), or
+    /// `follow_on` for an error that only reports an earlier one, `untranslated` for the rest.
+    pub code: &'static str,
+    /// Message and hints in course language; `original` holds wgpu's text.
+    pub diagnostic: Diagnostic,
+}
+
+/// Translates one wgpu error text.
+pub fn translate(text: &str) -> Translated {
+    let parsed = Parsed::new(text);
+    let (code, message, hints) = match rules::explain(&parsed) {
+        Some(found) => found,
+        None => (
+            "untranslated",
+            format!("wgpu rejected a call: {}", parsed.cause()),
+            vec![format!(
+                "The error is in {}: the full wgpu message is below.",
+                where_(&parsed)
+            )],
+        ),
+    };
+    let mut diagnostic = Diagnostic::error(message);
+    diagnostic.hints = hints;
+    diagnostic.original = Some(text.to_string());
+    Translated { code, diagnostic }
+}
+
+/// "Device::create_render_pipeline (label 'Triangle Pipeline')".
+pub(crate) fn where_(p: &Parsed) -> String {
+    match (&p.label, p.call.is_empty()) {
+        (_, true) => "a wgpu call".to_string(),
+        (Some(l), false) => format!("{} (label '{l}')", p.call),
+        (None, false) => p.call.clone(),
+    }
+}
+
+/// Translates the errors of one scene: follow-on errors (an invalid encoder, an invalid
+/// command buffer) are dropped when a real cause precedes them, and at most `limit` remain.
+pub fn translate_all(errors: &[String], limit: usize) -> Vec<Translated> {
+    let all: Vec<Translated> = errors.iter().map(|e| translate(e)).collect();
+    let has_cause = all.iter().any(|t| t.code != "follow_on");
+    all.into_iter()
+        .filter(|t| !has_cause || t.code != "follow_on")
+        .take(limit)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every mistake of the table, made on lavapipe, and what the student reads for it.
+    #[test]
+    fn each_real_wgpu_error_is_translated() {
+        let gpu = cases::device();
+        let mut table = String::new();
+        let mut untranslated = Vec::new();
+        for case in cases::CASES {
+            let errors = cases::raise(&gpu, case);
+            assert!(!errors.is_empty(), "{}: wgpu raised no error", case.name);
+            let found = translate_all(&errors, 4);
+            assert_eq!(found.len(), 1, "{}: {errors:#?}", case.name);
+            let t = &found[0];
+            if t.code == "untranslated" {
+                untranslated.push(format!("{}: {}", case.name, errors[0]));
+            }
+            table.push_str(&format!(
+                "## {} -> {}\n{}\n{}\n  wgpu: {}\n\n",
+                case.name,
+                t.code,
+                t.diagnostic.message,
+                t.diagnostic
+                    .hints
+                    .iter()
+                    .map(|h| format!("  hint: {h}"))
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+                Parsed::new(&errors[0]).cause(),
+            ));
+        }
+        assert!(untranslated.is_empty(), "untranslated: {untranslated:?}");
+        insta::assert_snapshot!("wgpu_errors_translated", table);
+    }
+
+    #[test]
+    fn follow_on_errors_are_dropped_after_a_cause() {
+        let cause = "Validation Error\n\nCaused by:\n  In Queue::write_buffer\n    Usage flags BufferUsages(UNIFORM) of Buffer with 'U' label do not contain required usage flags BufferUsages(COPY_DST)\n";
+        let follow = "Validation Error\n\nCaused by:\n  In a CommandEncoder\n    Command encoder is invalid\n";
+        let found = translate_all(&[follow.to_string(), cause.to_string()], 4);
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].code, "buffer_usage_missing");
+        assert_eq!(translate_all(&[follow.to_string()], 4)[0].code, "follow_on");
+    }
+
+    #[test]
+    fn unknown_errors_keep_wgpu_s_words() {
+        let t = translate(
+            "Validation Error\n\nCaused by:\n  In Device::create_sampler\n    Something new\n",
+        );
+        assert_eq!(t.code, "untranslated");
+        assert_eq!(t.diagnostic.message, "wgpu rejected a call: Something new");
+        assert!(t
+            .diagnostic
+            .original
+            .as_deref()
+            .unwrap()
+            .contains("Something new"));
+    }
+}

@@ -1,0 +1,362 @@
+//! One rule per wgpu mistake of the course: recognise wgpu 24's wording, say it in the course's
+//! words, and hint at the Rust to change. Rules are tried in order; the first match wins.
+
+use super::{where_, Parsed};
+
+/// What a rule produces: code, message, hints.
+pub type Explained = (&'static str, String, Vec<String>);
+
+/// The text between `before` and the next `after` in `line`.
+fn between<'a>(line: &'a str, before: &str, after: &str) -> Option<&'a str> {
+    let start = line.find(before)? + before.len();
+    let rest = &line[start..];
+    Some(rest.find(after).map_or(rest, |end| &rest[..end]))
+}
+
+/// The first number after `before` in `line`.
+fn number_after(line: &str, before: &str) -> Option<u64> {
+    let start = line.find(before)? + before.len();
+    let digits: String = line[start..]
+        .trim_start()
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits.parse().ok()
+}
+
+/// `ShaderStages(VERTEX)` in "Error matching ShaderStages(VERTEX) shader requirements".
+fn stage(p: &Parsed) -> String {
+    p.line("Error matching ShaderStages(")
+        .and_then(|l| between(l, "ShaderStages(", ")"))
+        .map(|s| s.to_lowercase().replace(" | ", " and "))
+        .unwrap_or_else(|| "a".to_string())
+}
+
+/// `@group(G) @binding(B)` from "ResourceBinding { group: G, binding: B }".
+fn resource(p: &Parsed) -> Option<(u64, u64)> {
+    let line = p.line("ResourceBinding {")?;
+    Some((
+        number_after(line, "group:")?,
+        number_after(line, "binding:")?,
+    ))
+}
+
+fn binding_words(p: &Parsed) -> String {
+    match resource(p) {
+        Some((g, b)) => format!("`@group({g}) @binding({b})`"),
+        None => "a binding".to_string(),
+    }
+}
+
+/// "with 'Uniform Buffer' label" as `'Uniform Buffer'`, or "an unlabelled one".
+fn object_label(line: &str, kind: &str) -> String {
+    match between(line, &format!("{kind} with '"), "' label") {
+        Some(l) if !l.is_empty() => format!("the {} '{l}'", kind.to_lowercase()),
+        _ => format!("a {} without a label", kind.to_lowercase()),
+    }
+}
+
+/// Every rule, in order.
+pub fn explain(p: &Parsed) -> Option<Explained> {
+    let cause = p.cause();
+    if cause == "Command encoder is invalid"
+        || (cause.starts_with("CommandBuffer with") && cause.ends_with("is invalid"))
+    {
+        return Some((
+            "follow_on",
+            "A command buffer was rejected because an earlier call recorded into it failed".into(),
+            vec!["Fix the first wgpu error: this one only follows from it.".into()],
+        ));
+    }
+    if let Some(name) = p
+        .line("Unable to find entry point")
+        .and_then(|l| between(l, "entry point '", "'"))
+    {
+        return Some((
+            "entry_point_not_found",
+            format!("The pipeline asks for the entry point `{name}`, which the shader does not have"),
+            vec![format!(
+                "entry_point: Some(\"...\") in {} must name a `@{} fn` of the WGSL exactly, spelling and case included.",
+                where_(p),
+                stage(p)
+            )],
+        ));
+    }
+    if p.mentions("Binding is missing from the pipeline layout") {
+        let (g, b) = resource(p).unwrap_or((0, 0));
+        return Some((
+            "binding_missing_from_layout",
+            format!(
+                "The {} shader uses `@group({g}) @binding({b})`, but the pipeline layout has no such binding",
+                stage(p)
+            ),
+            vec![
+                format!("Create a BindGroupLayout with an entry `binding: {b}` and put it at index {g} of bind_group_layouts in the PipelineLayoutDescriptor."),
+                "An empty `bind_group_layouts: &[]` is right only for a shader without @group/@binding variables.".into(),
+            ],
+        ));
+    }
+    if let Some(line) = p.line("doesn't match the shader") {
+        let (layout, shader) = (
+            between(line, "class ", " doesn't").unwrap_or("?"),
+            line.rsplit("the shader ").next().unwrap_or("?"),
+        );
+        return Some((
+            "binding_type_mismatch",
+            format!(
+                "{} is {} in the WGSL, but its layout entry declares {}",
+                binding_words(p),
+                wgsl_space(shader),
+                layout_space(layout)
+            ),
+            vec!["Make the BindGroupLayoutEntry's ty match the WGSL: var<uniform> is BufferBindingType::Uniform, var<storage, read> is Storage { read_only: true }, var<storage, read_write> is Storage { read_only: false }.".into()],
+        ));
+    }
+    if p.mentions("Visibility flags don't include the shader stage") {
+        let stage = stage(p);
+        return Some((
+            "binding_visibility",
+            format!(
+                "{} is used by the {stage} shader, but its layout entry is not visible to the {stage} stage",
+                binding_words(p)
+            ),
+            vec![format!(
+                "Set `visibility: wgpu::ShaderStages::{}` (or VERTEX_FRAGMENT when both stages use it) on that BindGroupLayoutEntry.",
+                stage.to_uppercase().replace(" AND ", " | wgpu::ShaderStages::")
+            )],
+        ));
+    }
+    if p.mentions("Input is not provided by the earlier stage in the pipeline") {
+        let line = p.line("Location[").unwrap_or("");
+        let location = number_after(line, "Location[").unwrap_or(0);
+        let ty = between(line, "] ", " ").unwrap_or("a value");
+        let (missing, fix) = if stage(p) == "vertex" {
+            (
+                "the vertex buffer layout has no attribute for it",
+                format!("Add `wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{ty}, offset: ..., shader_location: {location} }}` to the attributes of the VertexBufferLayout (its offset is the byte offset of that field in the Vertex struct)."),
+            )
+        } else {
+            (
+                "the vertex shader does not output it",
+                format!("Give the vertex shader's output struct a field `@location({location})` of the same type as the fragment shader's input."),
+            )
+        };
+        return Some((
+            "shader_input_not_provided",
+            format!(
+                "The {} shader reads `@location({location})`, but {missing}",
+                stage(p)
+            ),
+            vec![fix],
+        ));
+    }
+    if let Some(line) = p.line("Vertex attribute at location") {
+        let location = number_after(line, "location").unwrap_or(0);
+        let end = number_after(line, "stride").unwrap_or(0);
+        let limit = number_after(line, "limit").unwrap_or(0);
+        return Some((
+            "vertex_stride_too_small",
+            format!("The vertex attribute for `@location({location})` ends at byte {end}, past the array_stride of {limit}: the stride is smaller than one vertex"),
+            vec!["array_stride is the size of one whole vertex: std::mem::size_of::<Vertex>() as u64 (24 bytes for a vec3 position and a vec3 colour).".into()],
+        ));
+    }
+    if let Some(line) = p.line("Incompatible color attachments") {
+        let pass = between(line, "textures with formats [Some(", ")]").unwrap_or("?");
+        let pipeline = between(line, "attachments with formats [Some(", ")]").unwrap_or("?");
+        return Some((
+            "target_format_mismatch",
+            format!("The pipeline was built for {pipeline} targets, but the pass draws into a {pass} target"),
+            vec!["Use the target's own format in the pipeline: `targets: &[Some(wgpu::ColorTargetState { format: target.format, .. })]`.".into()],
+        ));
+    }
+    if let Some(line) = p.line("expects a BindGroup to be set at index") {
+        let index = number_after(line, "at index").unwrap_or(0);
+        return Some((
+            "bind_group_not_set",
+            format!("The pipeline's layout has a bind group at index {index}, but none was set before the draw"),
+            vec![format!("Call pass.set_bind_group({index}, &self.bind_group, &[]) after set_pipeline and before draw.")],
+        ));
+    }
+    if p.mentions("is not compatible with the corresponding BindGroupLayout") {
+        let index = p
+            .line("at index")
+            .and_then(|l| number_after(l, "at index"))
+            .unwrap_or(0);
+        let detail = p
+            .causes
+            .iter()
+            .skip_while(|c| !c.contains("is not compatible"))
+            .nth(1)
+            .cloned();
+        let mut hints = vec![format!("Create the bind group at index {index} from the same BindGroupLayout you list in the pipeline layout (or from pipeline.get_bind_group_layout({index})).")];
+        if let Some(d) = detail {
+            hints.push(format!("The two layouts differ: {d}."));
+        }
+        return Some((
+            "bind_group_layout_mismatch",
+            format!("The bind group set at index {index} was made from a layout that does not match the pipeline's"),
+            hints,
+        ));
+    }
+    if let Some(line) = p.line("Buffer is bound with size") {
+        let size = number_after(line, "with size").unwrap_or(0);
+        let wanted = number_after(line, "shader expects").unwrap_or(0);
+        let group = between(line, "group[", "]").unwrap_or("?");
+        return Some((
+            "buffer_too_small",
+            format!("The buffer bound at `@group({group})` is {size} bytes, but the shader's type needs {wanted}"),
+            vec![
+                "Create the buffer with the size of the Rust struct you write into it (std::mem::size_of::<Uniforms>()).".into(),
+                "WGSL pads: a vec3 takes 16 bytes and a struct's size is a multiple of its largest member's alignment. Add padding fields to the #[repr(C)] Rust struct so both sizes agree.".into(),
+            ],
+        ));
+    }
+    if let Some(line) = p.line("do not contain required usage flags") {
+        let kind = if line.contains("TextureUsages") {
+            "Texture"
+        } else {
+            "Buffer"
+        };
+        let has = between(line, "Usages(", ")").unwrap_or("");
+        let needs = line
+            .rsplit("Usages(")
+            .next()
+            .unwrap_or("")
+            .trim_end_matches(')');
+        let flags = |s: &str| -> String {
+            s.split(" | ")
+                .filter(|f| !f.is_empty())
+                .map(|f| format!("wgpu::{kind}Usages::{f}"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        };
+        let combined = [has, needs]
+            .iter()
+            .filter(|s| !s.is_empty())
+            .copied()
+            .collect::<Vec<_>>()
+            .join(" | ");
+        return Some((
+            if kind == "Buffer" {
+                "buffer_usage_missing"
+            } else {
+                "texture_usage_missing"
+            },
+            format!(
+                "{} was created without {}, which {} needs",
+                capitalise(&object_label(line, kind)),
+                flags(needs),
+                p.call
+            ),
+            vec![format!(
+                "Add the flag where it is created: `usage: {}`.",
+                flags(&combined)
+            )],
+        ));
+    }
+    if let Some(line) = p.line("requires vertex buffer") {
+        let slot = number_after(line, "vertex buffer").unwrap_or(0);
+        return Some((
+            "vertex_buffer_not_set",
+            format!("The pipeline reads vertex buffer slot {slot}, but no buffer was set there before the draw"),
+            vec![format!("Call pass.set_vertex_buffer({slot}, self.vertex_buffer.slice(..)) after set_pipeline and before draw.")],
+        ));
+    }
+    if let Some(line) = p.line("extends beyond limit") {
+        let vertex = number_after(line, "Vertex").unwrap_or(0);
+        let limit = number_after(line, "limit").unwrap_or(0);
+        return Some((
+            "draw_beyond_vertex_buffer",
+            format!("The draw asks for {vertex} vertices, but the vertex buffer holds only {limit}"),
+            vec![
+                "Draw as many vertices as VERTICES has: pass.draw(0..VERTICES.len() as u32, 0..1).".into(),
+                "Check the array_stride too: a stride larger than the Vertex struct leaves fewer vertices in the buffer.".into(),
+            ],
+        ));
+    }
+    if p.mentions("COPY_BYTES_PER_ROW_ALIGNMENT") {
+        return Some((
+            "bytes_per_row_alignment",
+            format!(
+                "bytes_per_row in {} is not a multiple of 256, which copies between a texture and a buffer need",
+                p.call
+            ),
+            vec![
+                "Round each row up: let padded = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT; size the buffer padded * height and drop the padding when reading rows back.".into(),
+            ],
+        ));
+    }
+    if p.mentions("Number of bytes per row is less than the number of bytes in a complete row") {
+        return Some((
+            "bytes_per_row_too_small",
+            format!(
+                "bytes_per_row in {} is smaller than one row of the texture",
+                p.call
+            ),
+            vec![
+                "A row of an RGBA8 texture is 4 bytes per pixel: bytes_per_row: Some(4 * width)."
+                    .into(),
+            ],
+        ));
+    }
+    None
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
+    }
+}
+
+/// naga's address space as WGSL spells it: `Uniform` is `var<uniform>`.
+fn wgsl_space(naga: &str) -> String {
+    if naga.starts_with("Uniform") {
+        "`var<uniform>`".into()
+    } else if naga.contains("STORE") {
+        "`var<storage, read_write>`".into()
+    } else if naga.starts_with("Storage") {
+        "`var<storage, read>`".into()
+    } else {
+        format!("`{naga}`")
+    }
+}
+
+/// The layout entry's buffer type in wgpu's spelling.
+fn layout_space(naga: &str) -> String {
+    if naga.starts_with("Uniform") {
+        "BufferBindingType::Uniform".into()
+    } else if naga.contains("STORE") {
+        "BufferBindingType::Storage { read_only: false }".into()
+    } else if naga.starts_with("Storage") {
+        "BufferBindingType::Storage { read_only: true }".into()
+    } else {
+        naga.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pieces_come_out_of_wgpu_lines() {
+        assert_eq!(
+            number_after("Vertex 6 extends beyond limit 3", "limit"),
+            Some(3)
+        );
+        assert_eq!(
+            between("Usages(UNIFORM) of", "Usages(", ")"),
+            Some("UNIFORM")
+        );
+        assert_eq!(
+            object_label("of Buffer with 'Uniform Buffer' label do", "Buffer"),
+            "the buffer 'Uniform Buffer'"
+        );
+        assert_eq!(
+            object_label("of Buffer with '' label do", "Buffer"),
+            "a buffer without a label"
+        );
+    }
+}
