@@ -123,6 +123,34 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Show the exercise's hints one at a time: each run adds the next.
+    Hint {
+        /// Exercise id, e.g. ex2.
+        exercise: String,
+        /// Forget the hints shown so far and start from the first.
+        #[arg(long)]
+        reset: bool,
+    },
+    /// Grade the current exercise on every save, moving on to the next when it passes; progress
+    /// is kept in .kata-state.json (or KATA_STATE).
+    Watch {
+        /// Start at this exercise instead of where you left off.
+        exercise: Option<String>,
+        /// Grade once (moving on past exercises that pass) and exit, without watching.
+        #[arg(long)]
+        once: bool,
+        /// Stop after this many gradings.
+        #[arg(long, value_name = "N")]
+        max_iterations: Option<usize>,
+        /// The folder holding one folder per exercise (default: exercises/).
+        #[arg(long, value_name = "DIR")]
+        exercises_dir: Option<PathBuf>,
+        /// Milliseconds between looks at the files.
+        #[arg(long, default_value_t = 300)]
+        interval_ms: u64,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -206,6 +234,22 @@ fn run() -> ExitCode {
             commands::check::run(&exercises, &source, format, &render.options())
         }
         Command::List => commands::list::run(),
+        Command::Hint { exercise, reset } => commands::hint::run(&exercise, reset),
+        Command::Watch {
+            exercise,
+            once,
+            max_iterations,
+            exercises_dir,
+            interval_ms,
+            render,
+        } => commands::watch::run(&commands::watch::WatchOptions {
+            exercise,
+            exercises_dir,
+            max_iterations,
+            once,
+            interval: Duration::from_millis(interval_ms),
+            check: render.options(),
+        }),
         Command::Bless { exercises, render } => commands::bless::run(&exercises, &render.options()),
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
         Command::Grade {

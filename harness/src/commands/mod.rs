@@ -6,7 +6,9 @@ pub mod bench;
 pub mod bless;
 pub mod check;
 pub mod compare;
+pub mod hint;
 pub mod list;
+pub mod watch;
 
 use crate::render::Format;
 use std::process::ExitCode;

@@ -1,0 +1,227 @@
+//! `watch`: grade the current exercise, then again on every save; when it passes, move on to
+//! the next exercise that has not. Progress is kept in the kata state file (`kata_state.rs`).
+//!
+//! Saves are found by polling modification times and sizes (every 300 ms by default): it needs
+//! no file-notification crate, works on every file system (network mounts and containers
+//! included) and without a terminal, where it prints plain lines instead of clearing the
+//! screen. `--once` and `--max-iterations` bound it, for scripts and tests.
+
+use super::{harness_failure, NOT_PASSED, PASSED};
+use crate::course::{Course, ExerciseSpec};
+use crate::grade::{self, CheckOptions};
+use crate::kata_state::KataState;
+use crate::progress::Progress;
+use crate::reference::References;
+use crate::render::{self, style::Style, Format};
+use crate::submission::Submission;
+use crate::workspace::Workspace;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, SystemTime};
+
+/// How `watch` runs.
+#[derive(Debug, Clone)]
+pub struct WatchOptions {
+    /// Start here instead of where the state file left off.
+    pub exercise: Option<String>,
+    /// The folder holding one folder per exercise (default: the workspace's `exercises/`).
+    pub exercises_dir: Option<PathBuf>,
+    /// Stop after this many gradings (`--once` is 1 round: grade, and move on while passing).
+    pub max_iterations: Option<usize>,
+    /// Grade once and exit (moving on through every exercise that already passes).
+    pub once: bool,
+    /// How often to look for saves.
+    pub interval: Duration,
+    /// How each grading renders and runs.
+    pub check: CheckOptions,
+}
+
+/// What a folder looks like: every file's path, size and modification time.
+type Snapshot = Vec<(PathBuf, u64, Option<SystemTime>)>;
+
+/// The files of a submission folder that grading reads (everything but build output).
+fn snapshot(dir: &Path) -> Snapshot {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            let name = entry.file_name();
+            if name == "target" || name.to_string_lossy().starts_with('.') {
+                continue;
+            }
+            let Ok(meta) = entry.metadata() else { continue };
+            if meta.is_dir() {
+                stack.push(path);
+            } else {
+                out.push((path, meta.len(), meta.modified().ok()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The first exercise at or after `from` in course order that has not passed.
+fn next_unpassed<'a>(
+    course: &'a Course,
+    state: &KataState,
+    from: usize,
+) -> Option<&'a ExerciseSpec> {
+    course.exercises[from..]
+        .iter()
+        .chain(&course.exercises[..from])
+        .find(|e| !state.passed.contains(&e.id))
+}
+
+/// Runs `watch`.
+pub fn run(options: &WatchOptions) -> ExitCode {
+    match watch(options) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => harness_failure(&e, Format::Text),
+    }
+}
+
+fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
+    let workspace = Workspace::locate();
+    let course = Course::load()?;
+    let references = References::open(&workspace.reference())?;
+    let dir_of_all = options
+        .exercises_dir
+        .clone()
+        .unwrap_or_else(|| workspace.exercises());
+    let state_path = KataState::path(&workspace.root);
+    let mut state = KataState::load(&state_path);
+    let style = Style::detect();
+    let terminal = std::io::stdout().is_terminal();
+
+    let mut current = match options.exercise.as_deref().or(state.current.as_deref()) {
+        Some(id) => course.exercise(id)?,
+        None => match next_unpassed(&course, &state, 0) {
+            Some(e) => e,
+            None => {
+                println!("Every exercise passes. Well done.");
+                return Ok(PASSED);
+            }
+        },
+    };
+    let limit = if options.once {
+        Some(1)
+    } else {
+        options.max_iterations
+    };
+    let mut rounds = 0usize;
+    loop {
+        // One round: grade, and while the exercise passes, move on and grade the next.
+        let exit = loop {
+            let dir = dir_of_all.join(&current.id);
+            state.current = Some(current.id.clone());
+            let submission = Submission::at(&workspace, &dir);
+            if terminal {
+                // Clear the screen so each grading reads from the top, as rustlings does.
+                print!("\x1b[2J\x1b[H");
+            }
+            let report = grade::check(
+                &workspace,
+                current,
+                &submission,
+                &references,
+                &options.check,
+            )?;
+            if dir == workspace.exercises().join(&current.id) {
+                Progress::record(&workspace.kata(), &report);
+            }
+            print!(
+                "{}",
+                render::reports(Format::Text, std::slice::from_ref(&report), &style)
+            );
+            if !report.passed {
+                state.passed.remove(&current.id);
+                break NOT_PASSED;
+            }
+            state.passed.insert(current.id.clone());
+            let index = course
+                .exercises
+                .iter()
+                .position(|e| e.id == current.id)
+                .unwrap_or(0);
+            match next_unpassed(&course, &state, index + 1) {
+                Some(next) => {
+                    println!(
+                        "{}",
+                        style.good(&format!("{} passes: on to {}.", current.id, next.id))
+                    );
+                    current = next;
+                }
+                None => {
+                    state.current = None;
+                    save(&state, &state_path);
+                    println!("{}", style.good("Every exercise passes. Well done."));
+                    return Ok(PASSED);
+                }
+            }
+        };
+        save(&state, &state_path);
+        rounds += 1;
+        if limit.is_some_and(|n| rounds >= n) {
+            return Ok(exit);
+        }
+        let dir = dir_of_all.join(&current.id);
+        println!(
+            "{}",
+            style.dim(&format!(
+                "Watching {} for changes (Ctrl-C to stop; `cargo run -p harness -- hint {}` for a hint).",
+                Workspace::display(&workspace, &dir),
+                current.id
+            ))
+        );
+        let _ = std::io::stdout().flush();
+        wait_for_change(&dir, options.interval);
+    }
+}
+
+fn save(state: &KataState, path: &Path) {
+    if let Err(e) = state.save(path) {
+        eprintln!(
+            "warning: could not save progress to {}: {e}",
+            path.display()
+        );
+    }
+}
+
+/// Blocks until a file under `dir` changes, then a little longer, so that an editor's
+/// save-in-several-writes is graded once, complete.
+fn wait_for_change(dir: &Path, interval: Duration) {
+    let before = snapshot(dir);
+    loop {
+        std::thread::sleep(interval);
+        let now = snapshot(dir);
+        if now != before {
+            std::thread::sleep(interval.min(Duration::from_millis(200)));
+            return;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_saved_file_changes_the_snapshot_and_target_does_not() {
+        let dir = std::env::temp_dir().join(format!("kata-watch-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("src")).unwrap();
+        std::fs::create_dir_all(dir.join("target")).unwrap();
+        std::fs::write(dir.join("src/main.rs"), "fn main() {}").unwrap();
+        let a = snapshot(&dir);
+        std::fs::write(dir.join("target/junk"), "x").unwrap();
+        assert_eq!(snapshot(&dir), a);
+        std::fs::write(dir.join("src/main.rs"), "fn main() { }").unwrap();
+        assert_ne!(snapshot(&dir), a);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
