@@ -337,6 +337,13 @@ fn shader_checks(
         };
         checks.push(entry);
 
+        // Reflection: the shader's interface against the Rust's layouts (`interface/`).
+        if let (Some(module), Some(info)) = (&outcome.module, &outcome.info) {
+            checks.push(crate::interface::grade_check(
+                exercise, spec, file, module, info, files,
+            ));
+        }
+
         if let (Some(entry_point), Some(module)) = (&spec.length_guard, &outcome.module) {
             let source = String::from_utf8_lossy(&file.bytes);
             let guard = CheckResult::new(

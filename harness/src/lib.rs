@@ -12,6 +12,7 @@ pub mod gpu_errors;
 pub mod grade;
 pub mod hidden;
 pub mod images;
+pub mod interface;
 pub mod kata_state;
 pub mod metric;
 pub mod particles;

@@ -1,0 +1,374 @@
+//! Interface checks by reflection, before any GPU work: what the shader declares (naga's IR)
+//! against what the Rust binds (syn), so that a layout mistake is named on both sides with
+//! file and line instead of surfacing as a wgpu error at draw time, or as nothing at all:
+//! wgpu 24 accepts a `Uint32x3` attribute for a `vec3<f32>` input (measured, `gpu_errors`
+//! cases) and an attribute offset in the middle of a field, and draws garbage.
+//!
+//! Checked: each vertex `@location` input has an attribute of a matching format, attributes
+//! start on a field of the vertex struct and do not overlap; each `@group/@binding` the shader
+//! uses has a layout entry of the same type whose visibility includes the stages that use it.
+//! Whatever the Rust does not spell out as literals is skipped (`rust_side.rs`).
+
+mod check;
+pub mod formats;
+mod rust_side;
+mod shader_side;
+
+use crate::diagnostic::{Diagnostic, Severity};
+
+pub use check::grade_check;
+pub use rust_side::RustSide;
+
+/// A shader stage, as both sides name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    Vertex,
+    Fragment,
+    Compute,
+}
+
+impl Stage {
+    /// From naga's stage.
+    pub fn from_naga(s: naga::ShaderStage) -> Stage {
+        match s {
+            naga::ShaderStage::Vertex => Stage::Vertex,
+            naga::ShaderStage::Fragment => Stage::Fragment,
+            naga::ShaderStage::Compute => Stage::Compute,
+        }
+    }
+
+    fn flag(self) -> &'static str {
+        match self {
+            Stage::Vertex => "VERTEX",
+            Stage::Fragment => "FRAGMENT",
+            Stage::Compute => "COMPUTE",
+        }
+    }
+
+    fn word(self) -> &'static str {
+        match self {
+            Stage::Vertex => "vertex",
+            Stage::Fragment => "fragment",
+            Stage::Compute => "compute",
+        }
+    }
+}
+
+/// What a binding is, as both sides can say it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BindKind {
+    Uniform,
+    Storage { read_only: bool },
+    Texture,
+    StorageTexture,
+    Sampler,
+}
+
+impl BindKind {
+    fn wgsl(self) -> &'static str {
+        match self {
+            BindKind::Uniform => "var<uniform>",
+            BindKind::Storage { read_only: true } => "var<storage, read>",
+            BindKind::Storage { read_only: false } => "var<storage, read_write>",
+            BindKind::Texture => "a texture",
+            BindKind::StorageTexture => "a storage texture",
+            BindKind::Sampler => "a sampler",
+        }
+    }
+
+    fn rust(self) -> &'static str {
+        match self {
+            BindKind::Uniform => "BindingType::Buffer { ty: BufferBindingType::Uniform, .. }",
+            BindKind::Storage { read_only: true } => {
+                "BindingType::Buffer { ty: BufferBindingType::Storage { read_only: true }, .. }"
+            }
+            BindKind::Storage { read_only: false } => {
+                "BindingType::Buffer { ty: BufferBindingType::Storage { read_only: false }, .. }"
+            }
+            BindKind::Texture => "BindingType::Texture { .. }",
+            BindKind::StorageTexture => "BindingType::StorageTexture { .. }",
+            BindKind::Sampler => "BindingType::Sampler(..)",
+        }
+    }
+}
+
+/// One shader file to check: where it is, its text and what naga made of it.
+pub struct ShaderFile<'a> {
+    pub display: &'a str,
+    pub source: &'a str,
+    pub module: &'a naga::Module,
+    pub info: &'a naga::valid::ModuleInfo,
+    /// The vertex entry point the exercise names in this file, if any.
+    pub vertex_entry: Option<&'a str>,
+}
+
+/// A mismatch: the same sentence at both places, each naming the other.
+struct Mismatch {
+    message: String,
+    shader_line: Option<u32>,
+    rust: Option<(String, u32)>,
+    hint: String,
+    severity: Severity,
+}
+
+/// Checks one shader against the Rust side; every mismatch gives a diagnostic at the shader's
+/// line and one at the Rust line.
+pub fn check(shader: &ShaderFile, rust: &RustSide, vertex_files: usize) -> Vec<Diagnostic> {
+    let mut found = Vec::new();
+    // The one vertex layout of the Rust goes with the one shader that has a vertex stage;
+    // with several of either, which goes with which is not a literal: skip.
+    if let (Some(entry), [layout], 1) =
+        (shader.vertex_entry, &rust.vertex_layouts[..], vertex_files)
+    {
+        let inputs = shader_side::vertex_inputs(shader.source, shader.module, entry);
+        vertex(shader, &inputs, layout, rust, &mut found);
+    }
+    let resources = shader_side::resources(shader.source, shader.module, shader.info);
+    bindings(&resources, rust, &mut found);
+    found
+        .into_iter()
+        .flat_map(|m| {
+            let rust_at = m.rust.as_ref().map(|(f, l)| format!("{f}:{l}"));
+            let shader_at = m.shader_line.map(|l| format!("{}:{l}", shader.display));
+            let mut out = Vec::new();
+            if let Some(line) = m.shader_line {
+                let mut d = Diagnostic::error(match &rust_at {
+                    Some(r) => format!("{} (the Rust side is at {r})", m.message),
+                    None => m.message.clone(),
+                })
+                .at(shader.display, Some(line), None)
+                .with_hint(m.hint.clone());
+                d.severity = m.severity;
+                out.push(d);
+            }
+            if let Some((file, line)) = &m.rust {
+                let mut d = Diagnostic::error(match &shader_at {
+                    Some(s) => format!("{} (the shader side is at {s})", m.message),
+                    None => m.message.clone(),
+                })
+                .at(file.clone(), Some(*line), None)
+                .with_hint(m.hint.clone());
+                d.severity = m.severity;
+                out.push(d);
+            }
+            out
+        })
+        .collect()
+}
+
+fn vertex(
+    shader: &ShaderFile,
+    inputs: &[shader_side::Input],
+    layout: &rust_side::VertexLayout,
+    rust: &RustSide,
+    found: &mut Vec<Mismatch>,
+) {
+    let Some(attrs) = &layout.attributes else {
+        return;
+    };
+    for input in inputs {
+        let Some(attr) = attrs.iter().find(|a| a.location == input.location) else {
+            let fmt = input
+                .scalar
+                .map(|s| formats::suggest(s, input.components))
+                .unwrap_or_else(|| "...".into());
+            found.push(Mismatch {
+                message: format!(
+                    "the vertex shader reads `@location({}) {}: {}`, but the VertexBufferLayout has no attribute with shader_location: {}",
+                    input.location, input.name, input.ty, input.location
+                ),
+                shader_line: Some(input.line),
+                rust: Some((layout.file.clone(), layout.line)),
+                hint: format!(
+                    "add wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{fmt}, offset: <the byte offset of that field>, shader_location: {} }} to the layout's attributes",
+                    input.location
+                ),
+                severity: Severity::Error,
+            });
+            continue;
+        };
+        let (Some((scalar, n, _)), Some(want)) = (formats::format(&attr.format), input.scalar)
+        else {
+            continue;
+        };
+        if scalar != want || n != input.components {
+            found.push(Mismatch {
+                message: format!(
+                    "`@location({})` is `{}` in the shader, but its vertex attribute is {} ({n} x {})",
+                    input.location,
+                    input.ty,
+                    attr.format,
+                    scalar.wgsl()
+                ),
+                shader_line: Some(input.line),
+                rust: Some((layout.file.clone(), attr.line)),
+                hint: format!(
+                    "make them agree: format: wgpu::VertexFormat::{} for `{}` (or change the WGSL type to what the buffer holds)",
+                    formats::suggest(want, input.components),
+                    input.ty
+                ),
+                severity: Severity::Error,
+            });
+        }
+    }
+    for attr in attrs {
+        if !inputs.is_empty() && !inputs.iter().any(|i| i.location == attr.location) {
+            found.push(Mismatch {
+                message: format!(
+                    "the vertex attribute with shader_location: {} feeds nothing: {}'s `{}` has no `@location({})` input",
+                    attr.location,
+                    shader.display,
+                    shader.vertex_entry.unwrap_or("vertex entry point"),
+                    attr.location
+                ),
+                shader_line: None,
+                rust: Some((layout.file.clone(), attr.line)),
+                hint: "check the shader_location numbers against the @location numbers of the vertex input struct".into(),
+                severity: Severity::Warning,
+            });
+        }
+    }
+    // Offsets against the vertex struct the stride names, and against each other.
+    let fields = layout
+        .stride_struct
+        .as_ref()
+        .and_then(|s| rust.structs.get(s).map(|f| (s, f)));
+    for attr in attrs {
+        let (Some(offset), Some((name, fields))) = (attr.offset, fields) else {
+            continue;
+        };
+        if !fields.iter().any(|(_, o, _)| *o == offset) {
+            let starts = fields
+                .iter()
+                .map(|(f, o, _)| format!("{o} ({f})"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let input_line = inputs
+                .iter()
+                .find(|i| i.location == attr.location)
+                .map(|i| i.line);
+            found.push(Mismatch {
+                message: format!(
+                    "the attribute for `@location({})` starts at byte {offset}, which is not the start of a field of `{name}` (its fields start at {starts})",
+                    attr.location
+                ),
+                shader_line: input_line,
+                rust: Some((layout.file.clone(), attr.line)),
+                hint: format!(
+                    "set offset to the field's byte offset in `{name}`: the sum of the sizes of the fields before it (a [f32; 3] is 12 bytes)"
+                ),
+                severity: Severity::Error,
+            });
+        }
+    }
+    let mut spans: Vec<(u64, u64, &rust_side::Attribute)> = attrs
+        .iter()
+        .filter_map(|a| Some((a.offset?, formats::format(&a.format)?.2, a)))
+        .collect();
+    spans.sort_by_key(|s| s.0);
+    for w in spans.windows(2) {
+        let ((o1, s1, a1), (o2, _, a2)) = (w[0], w[1]);
+        if o1 + s1 > o2 {
+            found.push(Mismatch {
+                message: format!(
+                    "the attributes for `@location({})` (bytes {o1}..{}) and `@location({})` (from byte {o2}) overlap",
+                    a1.location,
+                    o1 + s1,
+                    a2.location
+                ),
+                shader_line: None,
+                rust: Some((layout.file.clone(), a2.line)),
+                hint: format!(
+                    "the second attribute starts where the first ends: offset: {} (the first's offset plus its size)",
+                    o1 + s1
+                ),
+                severity: Severity::Error,
+            });
+        }
+    }
+}
+
+fn bindings(resources: &[shader_side::Resource], rust: &RustSide, found: &mut Vec<Mismatch>) {
+    for r in resources.iter().filter(|r| !r.stages.is_empty()) {
+        let at = |e: &rust_side::LayoutEntry| Some((e.file.clone(), e.line));
+        let same: Vec<&rust_side::LayoutEntry> = rust
+            .entries
+            .iter()
+            .filter(|e| e.group == Some(r.group) && e.binding == Some(r.binding))
+            .collect();
+        let group_known: Vec<&rust_side::LayoutEntry> = rust
+            .entries
+            .iter()
+            .filter(|e| e.group == Some(r.group))
+            .collect();
+        let decl = format!("`@group({}) @binding({}) {}`", r.group, r.binding, r.name);
+        if same.is_empty() {
+            if let Some(first) = group_known.first() {
+                if group_known.iter().all(|e| e.binding.is_some()) {
+                    found.push(Mismatch {
+                        message: format!(
+                            "the shader uses {decl}, but the bind group layout for group {} has no entry with binding: {}",
+                            r.group, r.binding
+                        ),
+                        shader_line: Some(r.line),
+                        rust: at(first),
+                        hint: format!(
+                            "add a BindGroupLayoutEntry {{ binding: {}, visibility: ..., ty: {}, count: None }}",
+                            r.binding,
+                            r.kind.map_or("...", BindKind::rust)
+                        ),
+                        severity: Severity::Error,
+                    });
+                }
+            }
+            continue;
+        }
+        let Some(kind) = r.kind else { continue };
+        let typed: Vec<&&rust_side::LayoutEntry> = same
+            .iter()
+            .filter(|e| e.kind.is_none_or(|k| k == kind))
+            .collect();
+        if typed.is_empty() {
+            let e = same[0];
+            found.push(Mismatch {
+                message: format!(
+                    "{decl} is {} in the shader, but its layout entry says {}",
+                    kind.wgsl(),
+                    e.kind.map_or("another type", BindKind::rust)
+                ),
+                shader_line: Some(r.line),
+                rust: at(e),
+                hint: format!("make the entry's ty {}", kind.rust()),
+                severity: Severity::Error,
+            });
+            continue;
+        }
+        let visible = typed.iter().any(|e| {
+            e.visibility
+                .as_ref()
+                .is_none_or(|v| r.stages.iter().all(|s| v.contains(s)))
+        });
+        if !visible {
+            let e = typed[0];
+            let stages: Vec<&str> = r.stages.iter().map(|s| s.word()).collect();
+            let flags: Vec<String> = r
+                .stages
+                .iter()
+                .map(|s| format!("wgpu::ShaderStages::{}", s.flag()))
+                .collect();
+            found.push(Mismatch {
+                message: format!(
+                    "{decl} is used by the {} shader, but its layout entry's visibility does not include it",
+                    stages.join(" and ")
+                ),
+                shader_line: Some(r.line),
+                rust: at(e),
+                hint: format!("set visibility: {}", flags.join(" | ")),
+                severity: Severity::Error,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
