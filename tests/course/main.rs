@@ -7,3 +7,4 @@ mod course;
 mod fixtures;
 mod snapshots;
 mod support;
+mod watch;

@@ -128,7 +128,7 @@ pub fn harness_with_env(args: &[&str], env: &[(&str, &str)]) -> Run {
 }
 
 /// Copies `from` (the files an exercise has) into `to`.
-fn copy_tree(from: &Path, to: &Path) {
+pub fn copy_tree(from: &Path, to: &Path) {
     for entry in std::fs::read_dir(from).unwrap().flatten() {
         let path = entry.path();
         let dest = to.join(entry.file_name());

@@ -171,6 +171,8 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
             return Ok(exit);
         }
         let dir = dir_of_all.join(&current.id);
+        // Seen before saying so: a save made right after the line below is never missed.
+        let before = snapshot(&dir);
         println!(
             "{}",
             style.dim(&format!(
@@ -180,7 +182,7 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
             ))
         );
         let _ = std::io::stdout().flush();
-        wait_for_change(&dir, options.interval);
+        wait_for_change(&dir, &before, options.interval);
     }
 }
 
@@ -193,14 +195,12 @@ fn save(state: &KataState, path: &Path) {
     }
 }
 
-/// Blocks until a file under `dir` changes, then a little longer, so that an editor's
+/// Blocks until a file under `dir` differs from `before`, then a little longer, so that an editor's
 /// save-in-several-writes is graded once, complete.
-fn wait_for_change(dir: &Path, interval: Duration) {
-    let before = snapshot(dir);
+fn wait_for_change(dir: &Path, before: &Snapshot, interval: Duration) {
     loop {
         std::thread::sleep(interval);
-        let now = snapshot(dir);
-        if now != before {
+        if snapshot(dir) != *before {
             std::thread::sleep(interval.min(Duration::from_millis(200)));
             return;
         }
