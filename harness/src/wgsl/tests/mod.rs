@@ -1,6 +1,7 @@
 //! Tests of the WGSL step over whole shaders: every translation with its exact input, the
 //! course's own shaders, and files that are not WGSL at all.
 
+mod course_errors;
 mod entry;
 mod interface;
 mod parse;
