@@ -6,6 +6,7 @@
 //! channel) on the undone image, not by the shape alone: ex2's triangle is symmetric left to
 //! right, so only its colours tell a mirrored triangle from a correct one.
 
+use super::diagnose::Mask;
 use super::picture::graded_ssim;
 use image::RgbaImage;
 
@@ -57,8 +58,13 @@ fn remap(
     })
 }
 
-fn passes(candidate: &RgbaImage, expected: &RgbaImage, mark: f64) -> bool {
-    graded_ssim(candidate, expected).is_ok_and(|s| s.score() >= mark)
+/// Drawn areas overlapping less than this cannot pass SSIM; checked first because it is cheap
+/// (a failing scene tries up to seven candidates, each a full SSIM otherwise).
+const MIN_OVERLAP: f64 = 0.7;
+
+fn passes(candidate: &RgbaImage, expected: &RgbaImage, background: [u8; 3], mark: f64) -> bool {
+    let overlap = Mask::drawn(candidate, background).iou(&Mask::drawn(expected, background));
+    overlap >= MIN_OVERLAP && graded_ssim(candidate, expected).is_ok_and(|s| s.score() >= mark)
 }
 
 /// The first geometric mistake that explains `actual`, if any.
@@ -72,7 +78,7 @@ pub fn diagnose(
     let size = actual.dimensions();
     // Flips and rotations move every pixel exactly: the full pass mark applies.
     let upside_down = remap(actual, size, background, |x, y| (x, h - 1 - y));
-    if passes(&upside_down, expected, min_ssim) {
+    if passes(&upside_down, expected, background, min_ssim) {
         return Some((
             "upside_down",
             "Turned upside down, your image matches the reference: y is flipped.".into(),
@@ -81,7 +87,7 @@ pub fn diagnose(
         ));
     }
     let mirrored = remap(actual, size, background, |x, y| (w - 1 - x, y));
-    if passes(&mirrored, expected, min_ssim) {
+    if passes(&mirrored, expected, background, min_ssim) {
         return Some((
             "mirrored",
             "Mirrored left to right, your image matches the reference: x is flipped.".into(),
@@ -90,7 +96,7 @@ pub fn diagnose(
         ));
     }
     let turned = remap(actual, size, background, |x, y| (w - 1 - x, h - 1 - y));
-    if passes(&turned, expected, min_ssim) {
+    if passes(&turned, expected, background, min_ssim) {
         return Some((
             "rotated",
             "Turned by 180 degrees, your image matches the reference: both x and y are negated."
@@ -103,7 +109,7 @@ pub fn diagnose(
         let back_cw = remap(actual, size, background, |x, y| (y, w - 1 - x));
         let back_ccw = remap(actual, size, background, |x, y| (w - 1 - y, x));
         for (candidate, way) in [(back_cw, "counter-clockwise"), (back_ccw, "clockwise")] {
-            if passes(&candidate, expected, min_ssim) {
+            if passes(&candidate, expected, background, min_ssim) {
                 return Some((
                     "rotated",
                     format!(
@@ -129,7 +135,7 @@ pub fn diagnose(
     let (dx, dy) = (a.0 as i64 - e.0 as i64, a.1 as i64 - e.1 as i64);
     if same_size && (dx.abs() >= SHIFT_MIN_PX || dy.abs() >= SHIFT_MIN_PX) {
         let back = remap(actual, size, background, |x, y| (x + dx, y + dy));
-        if passes(&back, expected, mark) {
+        if passes(&back, expected, background, mark) {
             return Some((
                 "offset",
                 format!(
@@ -153,7 +159,7 @@ pub fn diagnose(
                 (acy + (y as f64 - ecy) * sy).round() as i64,
             )
         });
-        if passes(&back, expected, mark) {
+        if passes(&back, expected, background, mark) {
             let factor = if (sx - sy).abs() < 0.05 {
                 format!("{:.2} times", (sx + sy) / 2.0)
             } else {
