@@ -11,3 +11,4 @@ mod diff;
 mod fixtures;
 mod snapshots;
 mod support;
+mod watch;

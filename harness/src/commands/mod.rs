@@ -8,7 +8,9 @@ pub mod check;
 pub mod compare;
 pub mod dev;
 pub mod diff;
+pub mod hint;
 pub mod list;
+pub mod watch;
 
 use crate::render::Format;
 use std::process::ExitCode;

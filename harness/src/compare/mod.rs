@@ -3,11 +3,13 @@
 pub mod colour;
 pub mod diagnose;
 pub mod facts;
+pub mod geometry;
 pub mod picture;
 pub mod points;
 pub mod post;
 pub mod sdf;
 pub mod texture;
+pub mod tone;
 
 use image::{Rgba, RgbaImage};
 
