@@ -111,15 +111,29 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "target/kata/grade")]
         summary: PathBuf,
     },
-    /// Print benchmark figures: the CPU particle reference per effect set, beside the GPU time of
-    /// the ex5 solution's steps (build with --release for representative figures).
+    /// Print benchmark figures: canonical SSIM beside image-compare, the CPU particle reference
+    /// per effect set beside the GPU time of the ex5 solution's steps, whole-process `check ex2`
+    /// after a WGSL and a Rust edit, batch throughput (build with --release for representative
+    /// figures).
     Bench {
-        /// Print a JSON array of {name, value, unit}.
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: commands::bench::BenchFormat,
+        /// The same as --format json.
         #[arg(long)]
         json: bool,
         /// Steps per GPU measurement.
         #[arg(long, default_value_t = 200)]
         steps: u32,
+        /// Whole-process runs per end-to-end figure (the median is printed).
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Submissions per batch-throughput figure.
+        #[arg(long, default_value_t = 4)]
+        batch: usize,
+        /// Only the CPU figures (SSIM, particle reference): no GPU, no child processes.
+        #[arg(long)]
+        cpu_only: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -226,20 +240,20 @@ fn run() -> ExitCode {
         }),
         Command::Merge { summaries, summary } => commands::batch::merge(&summaries, &summary),
         Command::Bench {
+            format,
             json,
             steps,
+            runs,
+            batch,
+            cpu_only,
             render,
-        } => {
-            let sizes = [10_000, 1_000_003];
-            eprintln!("measuring the CPU reference…");
-            let mut figures = commands::bench::particles(&sizes);
-            eprintln!("measuring the ex5 solution on the GPU adapter…");
-            match commands::bench::gpu_particles(&sizes, steps, &render.options()) {
-                Ok(gpu) => figures.extend(gpu),
-                Err(e) => return commands::harness_failure(&e, Format::Text),
-            }
-            commands::bench::print(&figures, json);
-            ExitCode::SUCCESS
-        }
+        } => commands::bench::run(&commands::bench::BenchOptions {
+            json: json || format == commands::bench::BenchFormat::Json,
+            steps,
+            runs: runs.max(1),
+            batch: batch.max(1),
+            cpu_only,
+            check: render.options(),
+        }),
     }
 }

@@ -1,5 +1,10 @@
-//! `harness bench`: figures for the CPU particle reference (the owner adds lavapipe's GPU
-//! timings beside them), so that "a scene costs what it lists" is measured, not claimed.
+//! `harness bench`: the figures behind the speed targets, measured side by side in one run:
+//! canonical SSIM beside image-compare ([`ssim`]), the CPU particle reference per effect set
+//! beside lavapipe's GPU time per step, whole-process `check` after a WGSL or a Rust edit and
+//! batch throughput ([`end_to_end`]). Targets are checked here, never by timed test assertions.
+
+pub mod end_to_end;
+pub mod ssim;
 
 use crate::particles::policy::{compare, Policy, Reference};
 use crate::particles::stability::{SURVEY_DT, SURVEY_EFFECTS};
@@ -38,7 +43,7 @@ fn sets() -> [EffectSet; 5] {
 }
 
 /// Seconds for one repetition of `f`, median of `repetitions` (after one warm-up).
-fn median_seconds(repetitions: usize, mut f: impl FnMut()) -> f64 {
+pub(crate) fn median_seconds(repetitions: usize, mut f: impl FnMut()) -> f64 {
     f();
     let mut times: Vec<f64> = (0..repetitions)
         .map(|_| {
@@ -129,6 +134,74 @@ fn measure(sizes: &[usize], work: usize, repetitions: usize) -> Vec<BenchFigure>
     out
 }
 
+/// How `harness bench` prints its figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchFormat {
+    /// An aligned table.
+    Text,
+    /// A JSON array of `{name, value, unit}`.
+    Json,
+}
+
+/// What `harness bench` measures and how it prints.
+#[derive(Debug, Clone)]
+pub struct BenchOptions {
+    /// A JSON array of `{name, value, unit}` instead of a table.
+    pub json: bool,
+    /// Steps per GPU measurement.
+    pub steps: u32,
+    /// Whole-process runs per end-to-end figure (the median is reported).
+    pub runs: usize,
+    /// Submissions per batch-throughput figure.
+    pub batch: usize,
+    /// Only the CPU figures (SSIM, particles): no GPU, no child processes.
+    pub cpu_only: bool,
+    /// How scenes render (adapter, timeout).
+    pub check: crate::grade::CheckOptions,
+}
+
+/// Runs every measurement, with progress on stderr, and prints the figures. Exit code 2 if a
+/// measurement could not run (the figures measured so far are still printed).
+pub fn run(options: &BenchOptions) -> std::process::ExitCode {
+    // image-compare parallelises with rayon; the figures are per core, like ours.
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        std::env::set_var("RAYON_NUM_THREADS", "1");
+    }
+    let quiet = options.check.quiet;
+    let progress = |what: &str| {
+        if !quiet {
+            eprintln!("bench: {what}…");
+        }
+    };
+    let mut figures = ssim::figures(&ssim::SIZES, 5, &progress);
+    let sizes = [10_000, 1_000_003];
+    progress("CPU particle reference");
+    figures.extend(particles(&sizes));
+    let mut failure = None;
+    if !options.cpu_only {
+        progress("ex5 solution's steps on the GPU adapter");
+        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 3] = [
+            &|| gpu_particles(&sizes, options.steps, &options.check),
+            &|| end_to_end::check_figures(options.runs, &progress),
+            &|| end_to_end::batch_figures(options.batch, &progress),
+        ];
+        for step in steps {
+            match step() {
+                Ok(f) => figures.extend(f),
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            }
+        }
+    }
+    print(&figures, options.json);
+    match failure {
+        Some(e) => super::harness_failure(&e, crate::render::Format::Text),
+        None => std::process::ExitCode::SUCCESS,
+    }
+}
+
 /// Prints figures as a table, or as a JSON array of `{name, value, unit}`.
 pub fn print(figures: &[BenchFigure], json: bool) {
     if json {
@@ -206,12 +279,12 @@ pub fn gpu_particles(
         let (short, long) = (seconds(steps)?, seconds(2 * steps)?);
         let per_step = ((long - short) / steps as f64).max(0.0);
         figures.push(BenchFigure {
-            name: format!("particles/gpu/integrate+bounce/{count}"),
+            name: format!("particles/gpu-lavapipe/integrate+bounce/{count}"),
             value: count as f64 / per_step / 1e6,
             unit: "Msteps/s".into(),
         });
         figures.push(BenchFigure {
-            name: format!("particles/gpu/step-time/{count}"),
+            name: format!("particles/gpu-lavapipe/step-time/{count}"),
             value: per_step * 1e3,
             unit: "ms".into(),
         });
@@ -240,5 +313,32 @@ mod tests {
             .any(|f| f.name == "particles/cpu/integrate+bounce+gravity+drag+attractor/1000"));
         let json = serde_json::to_value(&figures).unwrap();
         assert_eq!(json[0]["unit"], "Msteps/s");
+    }
+
+    #[test]
+    fn ssim_figures_name_canonical_and_image_compare_at_each_size() {
+        let figures = ssim::figures(&[32, 64], 1, &|_| {});
+        for n in [32, 64] {
+            for what in [
+                "canonical",
+                "graded",
+                "image-compare",
+                "image-compare-hybrid",
+            ] {
+                let f = figures
+                    .iter()
+                    .find(|f| f.name == format!("ssim/{what}/{n}"))
+                    .unwrap_or_else(|| panic!("no ssim/{what}/{n} in {figures:?}"));
+                assert!(f.value > 0.0 && f.value.is_finite(), "{f:?}");
+                assert_eq!(f.unit, "ns/px");
+            }
+        }
+    }
+
+    #[test]
+    fn the_bench_pair_differs_a_little() {
+        let (a, b) = ssim::pair(64);
+        let s = crate::metric::ssim::ssim_rgb(&a, &b).unwrap().score();
+        assert!(s > 0.5 && s < 1.0, "{s}");
     }
 }

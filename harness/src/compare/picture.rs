@@ -36,6 +36,12 @@ pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsi
             b: expected.dimensions(),
         });
     }
+    // Below one window there is no score; say so before reading the corner (a 0x0 image has
+    // none).
+    let (width, height) = (expected.width() as usize, expected.height() as usize);
+    if width < 11 || height < 11 {
+        return Err(SsimError::TooSmall { width, height });
+    }
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
     let region = Mask::drawn(actual, background)
