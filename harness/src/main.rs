@@ -137,6 +137,24 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Measure what accuracy costs in time (image metric, render resolution, particle check)
+    /// on the course's fixtures and write docs/tradeoff.md with a plot, docs/tradeoff.svg.
+    Tradeoff {
+        /// Folder for tradeoff.md and tradeoff.svg (default: the workspace's docs/).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Repetitions of each metric over the samples.
+        #[arg(long, default_value_t = 3)]
+        repetitions: usize,
+        /// Leave out the render-resolution knob.
+        #[arg(long)]
+        skip_resolution: bool,
+        /// Leave out the particle-check knob.
+        #[arg(long)]
+        skip_particles: bool,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -239,6 +257,19 @@ fn run() -> ExitCode {
             check: render.options(),
         }),
         Command::Merge { summaries, summary } => commands::batch::merge(&summaries, &summary),
+        Command::Tradeoff {
+            out,
+            repetitions,
+            skip_resolution,
+            skip_particles,
+            render,
+        } => commands::tradeoff::run(&commands::tradeoff::TradeoffOptions {
+            out_dir: out,
+            repetitions,
+            skip_resolution,
+            skip_particles,
+            check: render.options(),
+        }),
         Command::Bench {
             format,
             json,

@@ -7,6 +7,7 @@ pub mod bless;
 pub mod check;
 pub mod compare;
 pub mod list;
+pub mod tradeoff;
 
 use crate::render::Format;
 use std::process::ExitCode;

@@ -5,50 +5,13 @@
 //! grey in both. Averaging the SSIM map only where either image differs from the background
 //! (grown by the window's radius, so edges count) makes the score about the shape.
 
-use super::ssim::{ssim_map, ColourSsim, SsimError};
+use super::ssim::{ssim_rgb_region, ColourSsim, SsimError};
 use image::RgbaImage;
-
-/// The SSIM window's radius: the map covers the image less this many pixels on each side.
-const RADIUS: usize = 5;
 
 /// Mean SSIM per channel over the pixels where `region` is true (`region` has one entry per
 /// image pixel, row-major). With an empty region it is the plain mean over the whole map.
 pub fn region_ssim(a: &RgbaImage, b: &RgbaImage, region: &[bool]) -> Result<ColourSsim, SsimError> {
-    if a.dimensions() != b.dimensions() {
-        return Err(SsimError::SizeMismatch {
-            a: a.dimensions(),
-            b: b.dimensions(),
-        });
-    }
-    let (width, height) = (a.width() as usize, a.height() as usize);
-    let plane = |img: &RgbaImage, c: usize| -> Vec<f32> {
-        img.as_raw().chunks_exact(4).map(|p| p[c] as f32).collect()
-    };
-    let mut scores = [0.0f64; 3];
-    for (c, score) in scores.iter_mut().enumerate() {
-        let map = ssim_map(&plane(a, c), &plane(b, c), width, height)?;
-        let (mut sum, mut count, mut all) = (0.0f64, 0usize, 0.0f64);
-        for y in 0..map.height {
-            for x in 0..map.width {
-                let v = map.values[y * map.width + x] as f64;
-                all += v;
-                if region.get((y + RADIUS) * width + x + RADIUS) == Some(&true) {
-                    sum += v;
-                    count += 1;
-                }
-            }
-        }
-        *score = if count > 0 {
-            sum / count as f64
-        } else {
-            all / (map.width * map.height) as f64
-        };
-    }
-    Ok(ColourSsim {
-        red: scores[0],
-        green: scores[1],
-        blue: scores[2],
-    })
+    ssim_rgb_region(a, b, region)
 }
 
 #[cfg(test)]
@@ -79,5 +42,38 @@ mod tests {
         assert!(local < 0.5, "{local}");
         assert_eq!(region_ssim(&drawn, &drawn, &region).unwrap().score(), 1.0);
         assert_eq!(region_ssim(&drawn, &drawn, &[]).unwrap().score(), 1.0);
+    }
+
+    #[test]
+    fn matches_the_map_averaged_over_the_region() {
+        // The streaming sum against the per-pixel map, averaged here over the same region.
+        let (w, h) = (48usize, 37usize);
+        let a = RgbaImage::from_fn(w as u32, h as u32, |x, y| {
+            image::Rgba([(x * 5) as u8, (y * 7) as u8, ((x * y) % 251) as u8, 255])
+        });
+        let b = RgbaImage::from_fn(w as u32, h as u32, |x, y| {
+            let p = a.get_pixel(x, y);
+            image::Rgba([p[0].saturating_add((x % 3) as u8), p[2], p[1], 255])
+        });
+        let region: Vec<bool> = (0..w * h).map(|i| (i % w) > 20 && (i / w) < 25).collect();
+        let got = region_ssim(&a, &b, &region).unwrap();
+        for (c, value) in [got.red, got.green, got.blue].into_iter().enumerate() {
+            let plane = |img: &RgbaImage| -> Vec<f32> {
+                img.as_raw()
+                    .chunks_exact(4)
+                    .map(|p| f32::from(p[c]))
+                    .collect()
+            };
+            let map = super::super::ssim::ssim_map(&plane(&a), &plane(&b), w, h).unwrap();
+            let (mut sum, mut n) = (0.0f64, 0usize);
+            for (i, &v) in map.values.iter().enumerate() {
+                let (x, y) = (i % map.width, i / map.width);
+                if region[(y + 5) * w + x + 5] {
+                    sum += f64::from(v);
+                    n += 1;
+                }
+            }
+            assert!((value - sum / n as f64).abs() < 1e-12, "channel {c}");
+        }
     }
 }

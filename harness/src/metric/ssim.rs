@@ -172,6 +172,25 @@ pub fn ssim_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<Ssi
 
 /// Colour SSIM of two RGBA8 images: SSIM of R, G and B planes separately (alpha ignored).
 pub fn ssim_rgb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<ColourSsim, SsimError> {
+    rgb_over(a, b, None)
+}
+
+/// [`ssim_rgb`] averaged only over the map pixels whose image pixel is true in `region` (one
+/// entry per image pixel, row-major); with no such pixel, over the whole map. The same filter
+/// as [`ssim_rgb`], summed as rows come out: no map and no plane copies.
+pub fn ssim_rgb_region(
+    a: &image::RgbaImage,
+    b: &image::RgbaImage,
+    region: &[bool],
+) -> Result<ColourSsim, SsimError> {
+    rgb_over(a, b, Some(region))
+}
+
+fn rgb_over(
+    a: &image::RgbaImage,
+    b: &image::RgbaImage,
+    region: Option<&[bool]>,
+) -> Result<ColourSsim, SsimError> {
     if a.dimensions() != b.dimensions() {
         return Err(SsimError::SizeMismatch {
             a: a.dimensions(),
@@ -190,16 +209,33 @@ pub fn ssim_rgb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<ColourSsim
     let (sums_a, sums_b) = (channel_sums(raw_a), channel_sums(raw_b));
     let mut channel = |c: usize| {
         let shift = shift_for((sums_a[c] + sums_b[c]) as f64, width * height);
-        let mut total = 0.0f64;
+        let (mut total, mut inside, mut count, mut row_index) = (0.0f64, 0.0f64, 0usize, 0);
         let load = |y: usize, pa: &mut [f32], pb: &mut [f32]| {
             let row = 4 * width * y..4 * width * (y + 1);
             unpack_channel(c, &raw_a[row.clone()], pa);
             unpack_channel(c, &raw_b[row], pb);
         };
         filter_rows(&mut work, width, height, shift, load, |row| {
-            total += fast_sum(row)
+            total += fast_sum(row);
+            if let Some(region) = region {
+                // Map row r is centred on image row r + RADIUS, column x on x + RADIUS.
+                let start = (row_index + RADIUS) * width + RADIUS;
+                if let Some(mask) = region.get(start..start + row.len()) {
+                    for (&v, &m) in row.iter().zip(mask) {
+                        if m {
+                            inside += f64::from(v);
+                            count += 1;
+                        }
+                    }
+                }
+            }
+            row_index += 1;
         });
-        mean_of(total, width, height)
+        if count > 0 {
+            inside / count as f64
+        } else {
+            mean_of(total, width, height)
+        }
     };
     Ok(ColourSsim {
         red: channel(0),
