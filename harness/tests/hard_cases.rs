@@ -17,7 +17,11 @@ fn constant(w: u32, h: u32, v: u8) -> RgbaImage {
 /// Alternating 0 and 255 pixels: the largest variance an 8-bit image can have.
 fn checker(w: u32, h: u32, phase: u32) -> RgbaImage {
     RgbaImage::from_fn(w, h, |x, y| {
-        let v = if (x + y + phase).is_multiple_of(2) { 0 } else { 255 };
+        let v = if (x + y + phase).is_multiple_of(2) {
+            0
+        } else {
+            255
+        };
         Rgba([v, v, v, 255])
     })
 }

@@ -131,23 +131,29 @@ impl Mask {
             .zip(&other.bits)
             .map(|(a, b)| *a || *b)
             .collect();
-        let r = radius as i64;
-        // Separable dilation: rows, then columns.
-        let mut rows = vec![false; either.len()];
-        for y in 0..h {
-            for x in 0..w {
-                rows[(y * w + x) as usize] =
-                    (x - r..=x + r).any(|sx| (0..w).contains(&sx) && either[(y * w + sx) as usize]);
+        // Separable dilation, rows then columns, each a sliding count of the set pixels in the
+        // window (O(1) per pixel whatever the radius: grading runs this on every scene).
+        let r = radius as usize;
+        let (w, h) = (w as usize, h as usize);
+        let dilate = |src: &[bool], len: usize, stride: usize, lines: usize, step: usize| {
+            let mut out = vec![false; src.len()];
+            for line in 0..lines {
+                let at = |i: usize| line * step + i * stride;
+                let mut count = (0..r.min(len)).filter(|&i| src[at(i)]).count();
+                for i in 0..len {
+                    if i + r < len && src[at(i + r)] {
+                        count += 1;
+                    }
+                    if i > r && src[at(i - r - 1)] {
+                        count -= 1;
+                    }
+                    out[at(i)] = count > 0;
+                }
             }
-        }
-        let mut grown = vec![false; either.len()];
-        for y in 0..h {
-            for x in 0..w {
-                grown[(y * w + x) as usize] =
-                    (y - r..=y + r).any(|sy| (0..h).contains(&sy) && rows[(sy * w + x) as usize]);
-            }
-        }
-        grown
+            out
+        };
+        let rows = dilate(&either, w, 1, h, w);
+        dilate(&rows, h, w, w, 1)
     }
 
     /// Intersection over union with another mask of the same size (1.0 when both are empty,

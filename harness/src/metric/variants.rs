@@ -317,4 +317,35 @@ mod tests {
         let stride = MetricVariant::Stride(1).score(&b, &a).unwrap();
         assert!((canonical - stride).abs() < 1e-5, "{canonical} vs {stride}");
     }
+
+    #[test]
+    fn the_grown_region_is_the_square_dilation() {
+        // The sliding-count dilation against the definition, on scattered dots near edges.
+        let (w, h, r) = (37i64, 23i64, 5i64);
+        let dots = [(0, 0), (36, 22), (10, 3), (20, 20), (30, 11), (5, 17)];
+        let img = |skip: usize| {
+            RgbaImage::from_fn(w as u32, h as u32, |x, y| {
+                let on = dots
+                    .iter()
+                    .skip(skip)
+                    .step_by(2)
+                    .any(|&(dx, dy)| (dx, dy) == (x as i64, y as i64));
+                image::Rgba(if on {
+                    [255, 255, 255, 255]
+                } else {
+                    [0, 0, 0, 255]
+                })
+            })
+        };
+        let (a, b) = (img(0), img(1));
+        let grown = Mask::drawn(&a, [0, 0, 0]).union_grown(&Mask::drawn(&b, [0, 0, 0]), r as u32);
+        for y in 0..h {
+            for x in 0..w {
+                let want = dots
+                    .iter()
+                    .any(|&(dx, dy)| (dx - x).abs() <= r && (dy - y).abs() <= r);
+                assert_eq!(grown[(y * w + x) as usize], want, "({x}, {y})");
+            }
+        }
+    }
 }
