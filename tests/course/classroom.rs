@@ -13,7 +13,8 @@ fn the_classroom_workflow_grading_step_publishes_a_result() {
     );
     assert!(workflow.contains("KATA_RESULTS: ${{ steps.kata.outputs.result }}"));
 
-    let dir = std::env::temp_dir().join("shader-kata-classroom");
+    // One folder per test process: two checkouts tested at once on one machine must not share it.
+    let dir = std::env::temp_dir().join(format!("shader-kata-classroom-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let result = dir.join("result.json");
