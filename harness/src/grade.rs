@@ -26,6 +26,8 @@ pub struct CheckOptions {
     pub quiet: bool,
     /// Also grade the hidden variants this seed derives ([`crate::hidden`]).
     pub hidden_seed: Option<u64>,
+    /// The resource limits of the submission's process.
+    pub limits: crate::contain::Limits,
 }
 
 /// What a scene produced: its image and its named byte outputs (Exercise 4's `checkerboard`,
@@ -83,7 +85,14 @@ pub fn run_scenes(
             .collect(),
     };
     let inputs = simulation_inputs(scenes)?;
-    let run = runner::run(binary, &request, &inputs, &work_dir, options.timeout)?;
+    let run = runner::run(
+        binary,
+        &request,
+        &inputs,
+        &work_dir,
+        options.timeout,
+        options.limits,
+    )?;
     let mut adapter = None;
     if let Some(response) = &run.response {
         if let Some(e) = &response.gpu_error {
@@ -258,8 +267,9 @@ fn files_check(
     check
 }
 
-/// Adds a `wgsl:` and an `entry-points:` check per shader; true when all passed.
-fn shader_checks(
+/// Adds a `wgsl:` and an `entry-points:` check per shader; true when all passed. Public for
+/// [`crate::shader_report`], the path the fuzz target drives.
+pub fn shader_checks(
     exercise: &ExerciseSpec,
     files: &[SourceFile],
     checks: &mut Vec<CheckResult>,
@@ -458,7 +468,7 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                     .diagnose("panicked")
             };
             check.diagnostics = gpu_diagnostics(gpu_errors);
-            Err(Box::new(check))
+            Err(Box::new(with_limit(check, run)))
         }
         SceneOutcome::Rendered {
             file,
@@ -476,7 +486,7 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                     .diagnose("gpu_validation_error")
                     .hint("The full wgpu message is below; it names the call and the object (by its label) that is wrong.");
                 check.diagnostics = gpu_diagnostics(gpu_errors);
-                return Err(Box::new(check));
+                return Err(Box::new(with_limit(check, run)));
             }
             if !plain_file_name(file) {
                 return Err(Box::new(check.fail(format!(
@@ -529,6 +539,25 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
     }
 }
 
+/// A scene that failed while the program ran into a resource limit: the limit is the likely
+/// cause (an allocation that failed inside wgpu or the driver surfaces as an invalid buffer),
+/// so the report names it.
+fn with_limit(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
+    match &run.limit_hit {
+        Some(limit) => {
+            let mut check = check
+                .diagnose("limit")
+                .hint("Look for memory allocated in a loop (a Vec that grows every frame, a buffer made per scene) or a file written without end.");
+            check.message = format!(
+                "Your program ran into {limit}; this is the likely cause of: {}",
+                check.message
+            );
+            check
+        }
+        None => check,
+    }
+}
+
 /// Only a plain file name inside the output folder is accepted from the child.
 fn plain_file_name(file: &str) -> bool {
     !(file.is_empty() || file.contains('/') || file.contains('\\') || file.starts_with('.'))
@@ -544,6 +573,13 @@ fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
             ))
             .diagnose("timeout")
             .hint("Look for a loop that never ends, in Rust or in the shader, or a wait on a buffer that is never mapped.");
+    } else if let Some(limit) = &run.limit_hit {
+        return check
+            .fail(format!(
+                "Your program was stopped by {limit}, before this scene finished."
+            ))
+            .diagnose("limit")
+            .hint("Look for memory allocated in a loop (a Vec that grows every frame, a buffer made per scene) or a file written without end.");
     } else if let Some(e) = &run.response_error {
         e.clone()
     } else {

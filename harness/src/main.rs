@@ -37,6 +37,10 @@ struct RenderArgs {
     /// solution rendered on the fly.
     #[arg(long, env = harness::hidden::SEED_ENV, value_name = "S")]
     hidden_seed: Option<u64>,
+    /// MiB of heap the submission's process may use (RLIMIT_DATA); past it the allocation
+    /// fails and the report names the limit.
+    #[arg(long, value_name = "MIB", default_value_t = harness::contain::DEFAULT_MEMORY >> 20)]
+    memory_limit: u64,
 }
 
 impl RenderArgs {
@@ -46,6 +50,10 @@ impl RenderArgs {
             timeout: Duration::from_secs(self.timeout),
             quiet: self.quiet,
             hidden_seed: self.hidden_seed,
+            limits: harness::contain::Limits {
+                memory: self.memory_limit << 20,
+                ..Default::default()
+            },
         }
     }
 }
@@ -138,6 +146,10 @@ enum Command {
 fn main() -> ExitCode {
     // A panic in the harness is a bug, but it must still end in a report and exit code 2, never
     // in a bare backtrace that CI would misread.
+    // `harness __contain ...`: the runner's launcher for a submission (contain.rs).
+    if let Some(code) = harness::contain::launch_from_args() {
+        return code;
+    }
     let format = format_of_args();
     match std::panic::catch_unwind(run) {
         Ok(code) => code,
