@@ -78,9 +78,45 @@ impl Submission {
         (files, problems)
     }
 
+    /// A diagnostic when `path` is a symbolic link or lies, through a linked folder, outside
+    /// the submission: the grader never follows links (one could name any file on the
+    /// machine, a reference included), and the build skips them too.
+    fn link_refusal(&self, path: &Path, display: &str) -> Option<Diagnostic> {
+        let is_link = std::fs::symlink_metadata(path)
+            .map(|m| m.file_type().is_symlink())
+            .unwrap_or(false);
+        let real = path.canonicalize().ok();
+        let outside = real.as_ref().is_some_and(|r| !r.starts_with(&self.dir));
+        if !is_link && !outside {
+            return None;
+        }
+        let target = std::fs::read_link(path)
+            .ok()
+            .or(real)
+            .map(|t| t.display().to_string())
+            .unwrap_or_else(|| "a missing file".to_string());
+        let where_ = if outside {
+            "outside the submission"
+        } else {
+            "inside the submission"
+        };
+        Some(
+            Diagnostic::error(format!(
+                "{display} is a symbolic link to {target} ({where_}); the grader reads only regular files inside the submission and does not follow links"
+            ))
+            .at(display, None, None)
+            .with_hint(format!(
+                "replace the link with a copy of the file: `cp --remove-destination \"$(readlink -f {display})\" {display}`"
+            )),
+        )
+    }
+
     fn read_one(&self, relative: &str) -> Result<SourceFile, Box<Diagnostic>> {
         let path = self.dir.join(relative);
         let display = self.display_path(relative);
+        if let Some(d) = self.link_refusal(&path, &display) {
+            return Err(Box::new(d));
+        }
         let meta = std::fs::metadata(&path).map_err(|_| {
             Box::new(Diagnostic::error(format!("{display} is missing"))
                 .at(&display, None, None)
