@@ -265,6 +265,16 @@ impl SceneSpec {
     }
 }
 
+/// The text of `harness/course/EX.toml` compiled into this harness, for its hash in the
+/// reference manifest ([`crate::integrity`]).
+pub fn exercise_file(exercise: &str) -> Option<&'static str> {
+    let name = format!("{exercise}.toml");
+    EXERCISE_FILES
+        .iter()
+        .find(|(file, _)| *file == name)
+        .map(|(_, body)| *body)
+}
+
 impl Course {
     /// The course compiled into this harness, checked for consistency.
     pub fn load() -> anyhow::Result<Course> {

@@ -24,6 +24,11 @@ pub struct Manifest {
     pub format_version: u32,
     /// One entry per reference file, keyed by its path inside `reference/` (`ex2/triangle.png`).
     pub references: BTreeMap<String, ReferenceEntry>,
+    /// SHA-256 of each exercise's scene file at bless time, keyed by its path
+    /// (`harness/course/ex2.toml`): references are only valid for the scenes they were made
+    /// from ([`crate::integrity`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub scene_files: BTreeMap<String, String>,
 }
 
 /// One reference file.
@@ -71,7 +76,7 @@ impl References {
         let manifest = match std::fs::read(&path) {
             Err(_) => Manifest {
                 format_version: MANIFEST_VERSION,
-                references: BTreeMap::new(),
+                ..Manifest::default()
             },
             Ok(bytes) => serde_json::from_slice(&bytes)
                 .with_context(|| format!("{} is not a valid manifest", path.display()))?,
@@ -87,8 +92,27 @@ impl References {
         &self.manifest
     }
 
-    /// The reference image of a scene, verified against the manifest's hash.
+    /// Refuses references made from other scenes than the harness's: the exercise's scene file
+    /// (compiled in) must hash as it did when the references were blessed.
+    pub fn verify_scene_file(&self, exercise: &str) -> anyhow::Result<()> {
+        let Some((path, hash)) = crate::integrity::scene_file_hash(exercise) else {
+            return Ok(());
+        };
+        match self.manifest.scene_files.get(&path) {
+            Some(recorded) if *recorded == hash => Ok(()),
+            Some(_) => bail!(
+                "{path} changed after the references of {exercise} were blessed (its hash no                  longer matches reference/{MANIFEST_FILE}), so they may not show what its scenes                  now ask for. Restore it with `git checkout -- {path}` and rebuild, or                  (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
+            ),
+            None => bail!(
+                "reference/{MANIFEST_FILE} does not record the hash of {path}, so the references                  of {exercise} cannot be checked against its scenes. Restore the manifest with                  `git checkout -- reference/`, or (instructors) re-bless with                  `cargo run -p harness -- bless {exercise}`"
+            ),
+        }
+    }
+
+    /// The reference image of a scene, verified against the manifest's hash (and the scene
+    /// file against its recorded hash).
     pub fn load(&self, exercise: &str, scene: &str) -> anyhow::Result<RgbaImage> {
+        self.verify_scene_file(exercise)?;
         let relative = relative_path(exercise, scene);
         let path = self.dir.join(&relative);
         let Some(entry) = self.manifest.references.get(&relative) else {
@@ -145,6 +169,9 @@ impl References {
         if change != BlessChange::Unchanged {
             std::fs::create_dir_all(path.parent().expect("has a parent"))?;
             std::fs::write(&path, &png).with_context(|| format!("writing {}", path.display()))?;
+        }
+        if let Some((path, hash)) = crate::integrity::scene_file_hash(exercise) {
+            self.manifest.scene_files.insert(path, hash);
         }
         self.manifest.references.insert(
             relative,
