@@ -5,5 +5,6 @@ mod batch;
 mod classroom;
 mod course;
 mod fixtures;
+mod hostile;
 mod snapshots;
 mod support;
