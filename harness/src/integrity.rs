@@ -186,6 +186,35 @@ mod scene_file_tests {
     }
 
     #[test]
+    fn a_modified_reference_is_refused_with_how_to_restore_and_bless() {
+        let dir = std::env::temp_dir().join(format!("kata-tampered-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let adapter = headless::protocol::AdapterReport {
+            name: "llvmpipe".into(),
+            driver: "llvmpipe".into(),
+            driver_info: "Mesa".into(),
+            backend: "Vulkan".into(),
+            device_type: "Cpu".into(),
+        };
+        let image = image::RgbaImage::from_pixel(64, 64, image::Rgba([10, 20, 30, 255]));
+        let mut refs = References::open(&dir).unwrap();
+        refs.bless("ex2", "triangle", &image, &adapter).unwrap();
+        refs.save().unwrap();
+        let blessed = References::open(&dir).unwrap();
+        assert_eq!(blessed.load("ex2", "triangle").unwrap(), image);
+        // The same picture with one pixel changed, written over the reference.
+        let mut other = image.clone();
+        other.put_pixel(0, 0, image::Rgba([255, 0, 0, 255]));
+        other.save(dir.join("ex2/triangle.png")).unwrap();
+        let e = blessed.load("ex2", "triangle").unwrap_err().to_string();
+        assert!(e.contains("does not match its hash"), "{e}");
+        assert!(e.contains("git checkout -- reference/"), "{e}");
+        assert!(e.contains("bless ex2"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn a_scene_file_that_changed_since_bless_is_refused_with_how_to_bless() {
         let (path, hash) = super::scene_file_hash("ex2").unwrap();
         let same = references_with(&format!(r#"{{"{path}": "{hash}"}}"#));
