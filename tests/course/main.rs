@@ -9,6 +9,7 @@ mod course;
 mod dev;
 mod diff;
 mod fixtures;
+mod hostile;
 mod snapshots;
 mod support;
 mod watch;
