@@ -101,10 +101,10 @@ impl References {
         match self.manifest.scene_files.get(&path) {
             Some(recorded) if *recorded == hash => Ok(()),
             Some(_) => bail!(
-                "{path} changed after the references of {exercise} were blessed (its hash no                  longer matches reference/{MANIFEST_FILE}), so they may not show what its scenes                  now ask for. Restore it with `git checkout -- {path}` and rebuild, or                  (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
+                "{path} changed after the references of {exercise} were blessed (its hash no longer matches reference/{MANIFEST_FILE}), so they may not show what its scenes now ask for. Restore it with `git checkout -- {path}` and rebuild, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
             ),
             None => bail!(
-                "reference/{MANIFEST_FILE} does not record the hash of {path}, so the references                  of {exercise} cannot be checked against its scenes. Restore the manifest with                  `git checkout -- reference/`, or (instructors) re-bless with                  `cargo run -p harness -- bless {exercise}`"
+                "reference/{MANIFEST_FILE} does not record the hash of {path}, so the references of {exercise} cannot be checked against its scenes. Restore the manifest with `git checkout -- reference/`, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
             ),
         }
     }

@@ -148,6 +148,19 @@ fn preview(
         let adapter = rendered
             .adapter
             .context("the solution's run reported no adapter")?;
+        // The scene file's hash is part of what a bless records: a changed or unrecorded one
+        // is a change to write even when every image is the same.
+        let scene_file_stale = match crate::integrity::scene_file_hash(id) {
+            Some((path, hash)) => {
+                let recorded = references.manifest().scene_files.get(&path);
+                if recorded != Some(&hash) {
+                    let what = if recorded.is_some() { "changed" } else { "new" };
+                    println!("reference/{MANIFEST_FILE}  hash of {path} {what}");
+                }
+                recorded != Some(&hash)
+            }
+            None => false,
+        };
         let mut scenes = Vec::new();
         for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
             // Particle scenes are graded from the submission's own buffer: no reference image.
@@ -189,7 +202,7 @@ fn preview(
                     scene: name,
                     image,
                     adapter: adapter.clone(),
-                    changes: !(same_file && same_entry),
+                    changes: !(same_file && same_entry) || scene_file_stale,
                 });
             }
         }

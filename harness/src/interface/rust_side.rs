@@ -457,20 +457,21 @@ mod tests {
 
     #[test]
     fn reads_the_course_s_vertex_layout_and_struct() {
-        let s = side(
+        // Without the solution markers, as a submission made from the solution reads.
+        let s = side(&crate::markers::strip(
             &std::fs::read_to_string(concat!(
                 env!("CARGO_MANIFEST_DIR"),
                 "/../solutions/ex2/src/main.rs"
             ))
             .unwrap(),
-        );
+        ));
         assert_eq!(s.vertex_layouts.len(), 1);
         let l = &s.vertex_layouts[0];
         assert_eq!(l.stride_struct.as_deref(), Some("Vertex"));
         let a = l.attributes.as_ref().unwrap();
         assert_eq!(
             (a[1].location, a[1].format.as_str(), a[1].offset, a[1].line),
-            (1, "Float32x3", Some(12), 30)
+            (1, "Float32x3", Some(12), 37)
         );
         assert_eq!(
             s.structs["Vertex"],

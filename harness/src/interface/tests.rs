@@ -5,8 +5,10 @@ use super::*;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
+/// A course file as a student sees it: without the solution markers (`crate::markers`), so
+/// line numbers are those of a submission made from the solution.
 fn read(path: &str) -> String {
-    std::fs::read_to_string(format!("{ROOT}/{path}")).unwrap()
+    crate::markers::strip(&std::fs::read_to_string(format!("{ROOT}/{path}")).unwrap())
 }
 
 /// The diagnostics for `ex`'s `shader` with the solution's Rust edited by `(find, replace)`s,
