@@ -60,7 +60,16 @@ pub fn command(launcher: &Path, binary: &Path, limits: Limits) -> Command {
 /// The launcher: the running harness binary. Everything that runs submissions runs inside it
 /// (`check`, `grade`, `bless`, `bench`).
 pub fn launcher() -> std::io::Result<std::path::PathBuf> {
-    std::env::current_exe()
+    let exe = std::env::current_exe()?;
+    if exe.exists() {
+        return Ok(exe);
+    }
+    // The running binary was replaced on disk (a rebuild while grading): Linux then names it
+    // "… (deleted)". The path it was started by still holds a harness.
+    match std::env::args_os().next().map(std::path::PathBuf::from) {
+        Some(started_as) if started_as.is_absolute() && started_as.exists() => Ok(started_as),
+        _ => Ok(exe),
+    }
 }
 
 /// Handles `harness __contain ...` when that is the command line; `None` otherwise. Called

@@ -374,8 +374,13 @@ pub fn shader_checks(
         };
         checks.push(entry);
 
-        // Reflection: the shader's interface against the Rust's layouts (`interface/`).
-        if let (Some(module), Some(info)) = (&outcome.module, &outcome.info) {
+        // Reflection: the shader's interface against the Rust's layouts (`interface/`). Where
+        // the Rust is the framework's (exercises 6 and 7: a `main` that names no wgpu type),
+        // there is no student layout to compare with, and a pass would say nothing.
+        let student_binds = files
+            .iter()
+            .any(|f| f.relative.ends_with(".rs") && f.bytes.windows(4).any(|w| w == b"wgpu"));
+        if let (Some(module), Some(info), true) = (&outcome.module, &outcome.info, student_binds) {
             checks.push(crate::interface::grade_check(
                 exercise, spec, file, module, info, files,
             ));

@@ -102,9 +102,28 @@ pub fn run(
         }
     }
     let started = Instant::now();
-    let mut child = command
-        .spawn()
-        .with_context(|| format!("starting {}", binary.display()))?;
+    // A spawn can fail for a moment when another grader on the same workspace is replacing a
+    // file it needs (seen once in CI as "No such file"): try again briefly before giving up.
+    let mut tries = 0;
+    let mut child = loop {
+        match command.spawn() {
+            Ok(child) => break child,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound && tries < 3 => {
+                tries += 1;
+                std::thread::sleep(Duration::from_millis(200 * tries));
+            }
+            Err(e) => {
+                return Err(e).with_context(|| {
+                    format!(
+                        "starting {} (through {} in {})",
+                        binary.display(),
+                        launcher.display(),
+                        work_dir.display()
+                    )
+                })
+            }
+        }
+    };
     let stdout = capture(child.stdout.take());
     let stderr = capture(child.stderr.take());
 
