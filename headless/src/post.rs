@@ -164,7 +164,7 @@ impl Chain {
                 let pipeline = fullscreen_pipeline(
                     device,
                     pass,
-                    &pipeline_layout,
+                    Some(&pipeline_layout),
                     &fullscreen,
                     &student,
                     entry,
@@ -428,7 +428,7 @@ fn pass_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 fn fullscreen_pipeline(
     device: &wgpu::Device,
     label: &str,
-    layout: &wgpu::PipelineLayout,
+    layout: Option<&wgpu::PipelineLayout>,
     fullscreen: &wgpu::ShaderModule,
     fragment: &wgpu::ShaderModule,
     entry: &str,
@@ -436,7 +436,7 @@ fn fullscreen_pipeline(
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
-        layout: Some(layout),
+        layout,
         vertex: wgpu::VertexState {
             module: fullscreen,
             entry_point: Some("vs_fullscreen"),
@@ -484,35 +484,21 @@ fn scene_pipeline(
     });
     gpu.queue
         .write_buffer(&uniform, 0, bytemuck::cast_slice(&resolution));
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("framework: bloom scene"),
-        layout: None,
-        vertex: wgpu::VertexState {
-            module: fullscreen,
-            entry_point: Some("vs_fullscreen"),
-            buffers: &[],
-            compilation_options: Default::default(),
-        },
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_scene"),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: if into_target {
-                    target_format
-                } else {
-                    INTERMEDIATE.to_wgpu()
-                },
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-            compilation_options: Default::default(),
-        }),
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        multiview: None,
-        cache: None,
-    });
+    let format = if into_target {
+        target_format
+    } else {
+        INTERMEDIATE.to_wgpu()
+    };
+    // Its one uniform is found by the shader's own layout (`layout: None`).
+    let pipeline = fullscreen_pipeline(
+        device,
+        "framework: bloom scene",
+        None,
+        fullscreen,
+        &module,
+        "fs_scene",
+        format,
+    );
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("framework: scene uniforms"),
         layout: &pipeline.get_bind_group_layout(0),
