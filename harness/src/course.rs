@@ -7,20 +7,14 @@ use headless::protocol::{Frame, PostRequest, SceneRequest, SimulationRequest, Ta
 pub fn initial_file(scene: &str) -> String {
     format!("{scene}.initial.bin")
 }
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The course files, compiled in so that a submission cannot change what it is graded on:
-/// `course.toml` (the format version) and one file per exercise, in course order.
+/// `course.toml` (the format version) and every other `*.toml` of `harness/course/`, one
+/// exercise each, in course order (by the number in the file name: ex2 before ex10). The
+/// build script (`harness/build.rs`) finds them, so a new exercise needs only its file.
 const COURSE_TOML: &str = include_str!("../course/course.toml");
-const EXERCISE_FILES: &[(&str, &str)] = &[
-    ("ex1.toml", include_str!("../course/ex1.toml")),
-    ("ex2.toml", include_str!("../course/ex2.toml")),
-    ("ex3.toml", include_str!("../course/ex3.toml")),
-    ("ex4.toml", include_str!("../course/ex4.toml")),
-    ("ex5.toml", include_str!("../course/ex5.toml")),
-    ("ex6.toml", include_str!("../course/ex6.toml")),
-    ("ex7.toml", include_str!("../course/ex7.toml")),
-];
+include!(concat!(env!("OUT_DIR"), "/course_files.rs"));
 
 /// Every exercise, in course order.
 #[derive(Debug, Clone, Deserialize)]
@@ -51,6 +45,16 @@ pub struct ExerciseSpec {
     /// The exercise animates with `frame.time`: scenes at different times must differ.
     #[serde(default)]
     pub animated: bool,
+    /// Whose Rust draws: absent when the student writes it (the `interface:` checks then read
+    /// it against the shaders); `post` or `sdf` when `src/main.rs` is the framework's one-line
+    /// runner (exercises 6 and 7), which has no student layout to compare with.
+    #[serde(default)]
+    pub framework: Option<Framework>,
+    /// The families of image diagnoses that apply beyond the general ones (which every `ssim`
+    /// scene gets): `texture` (a textured quad, `compare/texture.rs`), `sdf` (a signed distance
+    /// field glyph and its edge band, `compare/sdf.rs`).
+    #[serde(default)]
+    pub diagnoses: Vec<DiagnosisFamily>,
     /// Hints, from the gentlest to the most explicit.
     pub hints: Vec<String>,
     /// The graded situations.
@@ -58,6 +62,88 @@ pub struct ExerciseSpec {
     pub scenes: Vec<SceneSpec>,
     /// How hidden variants are derived from `--hidden-seed` (see [`crate::hidden`]).
     pub hidden: HiddenSpec,
+}
+
+/// The framework runner an exercise's `src/main.rs` is (see [`ExerciseSpec::framework`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Framework {
+    /// `headless::post::run()`: the post-processing chain (Exercise 6).
+    Post,
+    /// `headless::sdf::run()`: the signed distance field quad (Exercise 7); a scene's variant
+    /// is the glyph's placement.
+    Sdf,
+}
+
+/// A family of image diagnoses an exercise's TOML switches on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DiagnosisFamily {
+    /// A textured quad: filters, V flips, transfer of the texture's format (`compare/texture.rs`).
+    Texture,
+    /// A signed distance field glyph: the edge band and its mistakes (`compare/sdf.rs`).
+    Sdf,
+}
+
+impl ExerciseSpec {
+    /// Whether the shaders are checked against the student's Rust (`interface:` checks): when
+    /// the student writes the Rust.
+    pub fn interface_checked(&self) -> bool {
+        self.framework.is_none()
+    }
+
+    /// Whether a family of diagnoses applies.
+    pub fn diagnoses(&self, family: DiagnosisFamily) -> bool {
+        self.diagnoses.contains(&family)
+    }
+
+    /// SHA-256 of what decides the exercise's references: target format, shaders and their
+    /// entry points, and each scene's size, time, variant, comparison, chain and simulation.
+    /// Titles, hints, points and pass marks are left out: editing them changes no reference, so
+    /// it needs no re-bless. Recorded in `reference/manifest.json` at bless time.
+    pub fn reference_fingerprint(&self) -> String {
+        let scenes: Vec<serde_json::Value> = self
+            .scenes
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "name": s.name,
+                    "width": s.width,
+                    "height": s.height,
+                    "time": s.time.to_bits(),
+                    "variant": s.variant,
+                    "compare": format!("{:?}", s.compare),
+                    "chain": s.chain,
+                    "simulation": s.simulation.as_ref().map(|sim| serde_json::json!({
+                        "particles": sim.particles,
+                        "seed": sim.seed,
+                        "case": sim.case,
+                        "dt": sim.dt.to_bits(),
+                        "steps": sim.steps,
+                        "effects": sim.effects,
+                    })),
+                })
+            })
+            .collect();
+        let shaders: Vec<serde_json::Value> = self
+            .shaders
+            .iter()
+            .map(|sh| {
+                serde_json::json!({
+                    "file": sh.file,
+                    "entry_points": sh.entry_points.iter()
+                        .map(|e| format!("{}:{:?}", e.name, e.stage)).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let decided = serde_json::json!({
+            "id": self.id,
+            "target_format": format!("{:?}", self.target_format),
+            "shaders": shaders,
+            "scenes": scenes,
+        });
+        crate::reference::sha256_hex(decided.to_string().as_bytes())
+    }
 }
 
 /// The rules for an exercise's hidden variants: scenes the student never sees, derived from a
@@ -244,6 +330,9 @@ pub struct SceneSpec {
     /// Points for each pass of `chain`, graded on its own output (`stage:SCENE:PASS`).
     #[serde(default)]
     pub stage_points: f64,
+    /// Points for each of `outputs`, graded as a fact (`output:SCENE:NAME`).
+    #[serde(default)]
+    pub output_points: f64,
     /// Derived from a hidden seed rather than listed in course.toml.
     #[serde(skip)]
     pub hidden: bool,
@@ -327,12 +416,42 @@ pub fn exercise_file(exercise: &str) -> Option<&'static str> {
 impl Course {
     /// The course compiled into this harness, checked for consistency.
     pub fn load() -> anyhow::Result<Course> {
-        // The files are concatenated: each holds one `[[exercise]]` table.
-        let mut text = COURSE_TOML.to_string();
-        for (name, body) in EXERCISE_FILES {
-            text.push_str(&format!("\n# --- {name}\n{body}"));
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Head {
+            format_version: u32,
         }
-        let course: Course = toml::from_str(&text).context("harness/course/*.toml")?;
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct ExerciseFile {
+            exercise: Vec<ExerciseSpec>,
+        }
+        let head: Head = toml::from_str(COURSE_TOML).context("harness/course/course.toml")?;
+        let mut exercises = Vec::new();
+        // Each file is parsed on its own, so that an error names its file and line.
+        for (name, body) in EXERCISE_FILES {
+            let file: ExerciseFile =
+                toml::from_str(body).with_context(|| format!("harness/course/{name}"))?;
+            let [exercise] = <[ExerciseSpec; 1]>::try_from(file.exercise).map_err(|found| {
+                anyhow::anyhow!(
+                    "harness/course/{name} holds {} [[exercise]] tables; a course file holds one",
+                    found.len()
+                )
+            })?;
+            if format!("{}.toml", exercise.id) != *name {
+                bail!(
+                    "harness/course/{name} holds exercise `{}`: a course file is named for its \
+                     exercise (rename it to {}.toml, or change its id)",
+                    exercise.id,
+                    exercise.id
+                );
+            }
+            exercises.push(exercise);
+        }
+        let course = Course {
+            format_version: head.format_version,
+            exercises,
+        };
         course.validate()?;
         Ok(course)
     }
@@ -361,8 +480,25 @@ impl Course {
                         scene.name
                     );
                 }
+                for output in &scene.outputs {
+                    if !crate::compare::facts::FACTS.contains(&output.as_str()) {
+                        bail!(
+                            "course.toml: {}/{}: output `{output}` has no fact to grade it; the facts are {}",
+                            ex.id,
+                            scene.name,
+                            crate::compare::facts::FACTS.join(", ")
+                        );
+                    }
+                }
+                if scene.name.contains(':') || scene.name.contains('/') {
+                    bail!(
+                        "course.toml: {}/{}: a scene's name cannot hold `:` or `/`",
+                        ex.id,
+                        scene.name
+                    );
+                }
                 // Exercise 7's variants place the glyph: a typo would only show in the child.
-                if ex.id == "ex7" {
+                if ex.framework == Some(Framework::Sdf) {
                     if let Err(e) = headless::sdf::Placement::parse(scene.variant.as_deref()) {
                         bail!("course.toml: {}/{}: variant: {e}", ex.id, scene.name);
                     }

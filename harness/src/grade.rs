@@ -1,11 +1,13 @@
 //! The flow of one check: files, WGSL, build, run, compare, report.
 
 use crate::cargo_build::{self, BuildOutcome};
+use crate::check_id::CheckId;
 use crate::compare::{colour, picture};
-use crate::course::{CompareMode, ExerciseSpec, SceneSpec};
+use crate::course::{CompareMode, DiagnosisFamily, ExerciseSpec, SceneSpec};
 use crate::diagnostic::{Diagnostic, Severity};
+use crate::plan::{self, Plan, Stage};
 use crate::reference::References;
-use crate::report::{Artifact, CheckResult, GradeReport, Timings};
+use crate::report::{Artifact, CheckResult, GradeReport, Timings, Verdict};
 use crate::submission::{SourceFile, Submission};
 use crate::workspace::Workspace;
 use crate::{hidden, images, runner, wgsl};
@@ -49,6 +51,10 @@ pub struct Rendered {
     pub adapter: Option<headless::protocol::AdapterReport>,
     /// One entry per scene of the exercise, in order.
     pub images: Vec<SceneImage>,
+    /// Per scene, the named outputs that came back even though the scene failed (a wgpu error
+    /// while drawing leaves the CPU-made checkerboard intact): graded on their own, so that a
+    /// fact that can be judged is, instead of blamed on the render.
+    pub partial_outputs: Vec<std::collections::BTreeMap<String, Vec<u8>>>,
     /// How long the child ran.
     pub duration: Duration,
 }
@@ -101,15 +107,16 @@ pub fn run_scenes(
         }
         adapter = response.adapter.clone();
     }
-    let images = scenes
+    let (images, partial_outputs) = scenes
         .iter()
         .map(|scene| scene_image(scene, &run, submission))
-        .collect();
+        .unzip();
     // Everything needed is read; a leftover folder would only take space.
     let _ = std::fs::remove_dir_all(&work_dir);
     Ok(Rendered {
         adapter,
         images,
+        partial_outputs,
         duration: run.duration,
     })
 }
@@ -198,13 +205,27 @@ pub fn check(
         scenes.extend(hidden);
     }
 
+    // The plan fixes every check and its points before anything runs; the stages below fill
+    // them in, and any check a stage did not reach says why (`plan.rs`).
+    let plan = Plan::new(exercise, &scenes);
     let mut checks = Vec::new();
+    let mut not_run: Vec<(Stage, String)> = Vec::new();
     let mut timings = Timings::default();
     let (files, missing) = submission.read(exercise);
     let files_ok = missing.is_empty();
     checks.push(files_check(exercise, submission, missing));
+    if !files_ok {
+        let why = "Not run: files are missing (see above).".to_string();
+        for stage in [Stage::Shaders, Stage::Build, Stage::Scenes] {
+            not_run.push((stage, why.clone()));
+        }
+    }
 
-    let shaders_ok = files_ok && shader_checks(exercise, &files, &mut checks);
+    let blocking = if files_ok {
+        shader_checks(exercise, &files, &mut checks)
+    } else {
+        None
+    };
     let build = if files_ok {
         let outcome =
             cargo_build::build(workspace, &exercise.id, submission, &files, options.quiet)?;
@@ -212,48 +233,50 @@ pub fn check(
         checks.push(build_check(&outcome));
         outcome.binary
     } else {
-        checks.push(
-            CheckResult::new("build", "Rust builds", 0.0).skip("Not run: files are missing."),
-        );
         None
     };
 
     let mut adapter = None;
-    match (build, shaders_ok) {
-        (Some(binary), true) => {
+    match (build, &blocking) {
+        (Some(binary), None) => {
             let key = output_label(workspace, exercise, submission);
             let rendered = run_scenes(
                 workspace, exercise, submission, &binary, &key, &scenes, options,
             )?;
             timings.run_ms = rendered.duration.as_millis() as u64;
-            adapter = rendered.adapter;
+            adapter = rendered.adapter.clone();
             let out_dir = workspace.kata().join("out").join(&key);
-            checks.extend(grade_scenes(
-                workspace,
-                references,
-                exercise,
-                &scenes,
-                &rendered.images,
-                &expected,
-                &out_dir,
-            )?);
+            let scene_checks = grade_scenes(
+                workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
+            )?;
+            // A wgpu error that an interface mismatch reported above predicts is not explained
+            // again in every scene.
+            let interface = checks
+                .iter()
+                .find(|c| matches!(c.name, CheckId::Interface(_)) && c.verdict == Verdict::Fail)
+                .map(|c| c.title.clone());
+            checks.extend(
+                scene_checks
+                    .into_iter()
+                    .map(|c| blamed_on_interface(c, interface.as_deref())),
+            );
         }
-        (_, shaders_ok) => {
-            let reason = if !files_ok {
-                "Not run: files are missing."
-            } else if !shaders_ok {
-                "Not run: fix the WGSL errors above first."
-            } else {
-                "Not run: the Rust code does not build."
+        (_, blocking) if files_ok => {
+            let why = match blocking {
+                Some(why) => why.clone(),
+                None => "Not run: the Rust code does not build (see above).".to_string(),
             };
-            for scene in &scenes {
-                checks.push(scene_check(scene).skip(reason));
-                if let Some(sim) = &scene.simulation {
-                    checks.push(crate::simulation::grade(scene, sim, None).skip(reason));
-                }
-            }
+            not_run.push((Stage::Scenes, why));
         }
+        _ => {}
     }
+    let checks = plan.assemble(checks, |stage| {
+        not_run
+            .iter()
+            .find(|(s, _)| *s == stage)
+            .map(|(_, why)| why.clone())
+            .unwrap_or_else(|| "Not run.".to_string())
+    })?;
     timings.total_ms = started.elapsed().as_millis() as u64;
     Ok(GradeReport::new(
         &exercise.id,
@@ -262,7 +285,8 @@ pub fn check(
         adapter,
         checks,
         timings,
-    ))
+    )
+    .in_workspace(workspace))
 }
 
 fn files_check(
@@ -270,7 +294,7 @@ fn files_check(
     submission: &Submission,
     missing: Vec<Diagnostic>,
 ) -> CheckResult {
-    let check = CheckResult::new("files", "The exercise's files are there", 0.0);
+    let check = crate::plan::files();
     if missing.is_empty() {
         let names: Vec<String> = std::iter::once("src/main.rs".to_string())
             .chain(exercise.shaders.iter().map(|s| s.file.clone()))
@@ -294,14 +318,21 @@ fn files_check(
     check
 }
 
-/// Adds a `wgsl:` and an `entry-points:` check per shader; true when all passed. Public for
-/// [`crate::shader_report`], the path the fuzz target drives.
+/// Fills in each shader's planned checks (`wgsl:`, `entry-points:`, and where planned
+/// `interface:` and `bounds:`). Returns what keeps the scenes from running, in the course's
+/// words: the first failed check that the run needs (invalid WGSL, a missing entry point, a
+/// missing `arrayLength` guard), or `None`. An interface mismatch does not stop the run: the
+/// scenes then show what it does. Public for [`crate::shader_report`], the path the fuzz
+/// target drives.
 pub fn shader_checks(
     exercise: &ExerciseSpec,
     files: &[SourceFile],
     checks: &mut Vec<CheckResult>,
-) -> bool {
-    let mut all_ok = true;
+) -> Option<String> {
+    let mut blocking: Option<String> = None;
+    let mut block = |why: String| {
+        blocking.get_or_insert(why);
+    };
     for spec in &exercise.shaders {
         let Some(file) = files.iter().find(|f| f.relative == spec.file) else {
             continue;
@@ -312,15 +343,11 @@ pub fn shader_checks(
             .iter()
             .filter(|d| d.severity == Severity::Error)
             .count();
-        let mut check = CheckResult::new(
-            format!("wgsl:{}", spec.file),
-            format!("{} is valid WGSL", spec.file),
-            0.0,
-        );
+        let mut check = plan::wgsl(&spec.file);
         check = if errors == 0 {
             check.pass("naga parsed and validated it.")
         } else {
-            all_ok = false;
+            block("Not run: fix the WGSL errors above first.".to_string());
             let first = &outcome.diagnostics[0];
             let at = first
                 .position()
@@ -331,19 +358,16 @@ pub fn shader_checks(
         check.diagnostics = outcome.diagnostics;
         checks.push(check);
 
-        let mut entry = CheckResult::new(
-            format!("entry-points:{}", spec.file),
-            format!("{} has the course's entry points", spec.file),
-            0.0,
-        );
+        let not_valid = format!("Not run: {} is not valid WGSL (see above).", spec.file);
+        let entry = plan::entry_points(&spec.file);
         let names = spec
             .entry_points
             .iter()
             .map(|e| format!("`{}`", e.name))
             .collect::<Vec<_>>()
             .join(" and ");
-        entry = match &outcome.module {
-            None => entry.skip("Not run: the file does not parse."),
+        let entry = match &outcome.module {
+            None => entry.skip(not_valid.clone()),
             Some(module) => {
                 let source = String::from_utf8_lossy(&file.bytes);
                 let required: Vec<wgsl::EntryPointSpec> = spec
@@ -358,7 +382,11 @@ pub fn shader_checks(
                 if found.is_empty() {
                     entry.pass(format!("Found {names}."))
                 } else {
-                    all_ok = false;
+                    block(format!(
+                        "Not run: {} lacks the course's entry points (see above); the program \
+                         cannot build its pipelines without them.",
+                        spec.file
+                    ));
                     let message = found
                         .iter()
                         .map(|d| d.message.trim_end_matches('.').to_string())
@@ -374,48 +402,50 @@ pub fn shader_checks(
         };
         checks.push(entry);
 
-        // Reflection: the shader's interface against the Rust's layouts (`interface/`). Where
-        // the Rust is the framework's (exercises 6 and 7: a `main` that names no wgpu type),
-        // there is no student layout to compare with, and a pass would say nothing.
-        let student_binds = files
-            .iter()
-            .any(|f| f.relative.ends_with(".rs") && f.bytes.windows(4).any(|w| w == b"wgpu"));
-        if let (Some(module), Some(info), true) = (&outcome.module, &outcome.info, student_binds) {
-            checks.push(crate::interface::grade_check(
-                exercise, spec, file, module, info, files,
-            ));
+        // Reflection: the shader's interface against the Rust's layouts (`interface/`), where
+        // the course file says the student writes the Rust.
+        if exercise.interface_checked() {
+            checks.push(match (&outcome.module, &outcome.info) {
+                (Some(module), Some(info)) => {
+                    crate::interface::grade_check(exercise, spec, file, module, info, files)
+                }
+                _ => plan::interface(&spec.file).skip(not_valid.clone()),
+            });
         }
 
-        if let (Some(entry_point), Some(module)) = (&spec.length_guard, &outcome.module) {
-            let source = String::from_utf8_lossy(&file.bytes);
-            let guard = CheckResult::new(
-                format!("bounds:{}", spec.file),
-                format!("{} guards its index with arrayLength", spec.file),
-                0.0,
-            );
-            checks.push(
-                match wgsl::missing_length_guard(&file.display, &source, module, entry_point) {
-                    None => guard.pass(format!(
-                        "`{entry_point}` returns early past the array's end."
-                    )),
-                    Some(d) => {
-                        all_ok = false;
-                        let mut guard = guard
-                            .fail(format!("{}.", d.message))
-                            .diagnose("missing_length_guard");
-                        guard.diagnostics = vec![d];
-                        guard
+        if let Some(entry_point) = &spec.length_guard {
+            let guard = plan::bounds(&spec.file);
+            checks.push(match &outcome.module {
+                None => guard.skip(not_valid.clone()),
+                Some(module) => {
+                    let source = String::from_utf8_lossy(&file.bytes);
+                    match wgsl::missing_length_guard(&file.display, &source, module, entry_point) {
+                        None => guard.pass(format!(
+                            "`{entry_point}` returns early past the array's end."
+                        )),
+                        Some(d) => {
+                            block(format!(
+                                "Not run: {} must guard its index with arrayLength first (see \
+                                 above): without it the last workgroup writes past the buffer.",
+                                spec.file
+                            ));
+                            let mut guard = guard
+                                .fail(format!("{}.", d.message))
+                                .diagnose("missing_length_guard");
+                            guard.diagnostics = vec![d];
+                            guard
+                        }
                     }
-                },
-            );
+                }
+            });
         }
     }
-    all_ok
+    blocking
 }
 
 fn build_check(outcome: &BuildOutcome) -> CheckResult {
     let seconds = outcome.duration.as_secs_f64();
-    let mut check = CheckResult::new("build", "Rust builds", 0.0);
+    let mut check = plan::build();
     check = if outcome.binary.is_some() && outcome.cached {
         check.pass("Unchanged since it last built: reused that build.")
     } else if outcome.binary.is_some() {
@@ -451,40 +481,21 @@ fn build_check(outcome: &BuildOutcome) -> CheckResult {
     check
 }
 
-fn scene_check(scene: &SceneSpec) -> CheckResult {
-    let kind = if scene.hidden {
-        "hidden scene"
-    } else {
-        "scene"
-    };
-    let title = if scene.time != 0.0 {
-        format!(
-            "{kind} {} ({}x{}, t = {} s)",
-            scene.name, scene.width, scene.height, scene.time
-        )
-    } else {
-        format!("{kind} {} ({}x{})", scene.name, scene.width, scene.height)
-    };
-    let kind_title = if scene.bonus {
-        format!("bonus {title}")
-    } else {
-        title
-    };
-    let mut check = CheckResult::new(format!("scene:{}", scene.name), kind_title, scene.points);
-    check.hidden = scene.hidden;
-    check.bonus = scene.bonus;
-    check
-}
-
-/// Reads one scene's raw output, or the failed check that says why there is none.
-fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submission) -> SceneImage {
-    let check = scene_check(scene);
+/// Reads one scene's raw output, or the failed check that says why there is none, with the
+/// named outputs that came back even so ([`Rendered::partial_outputs`]).
+fn scene_image(
+    scene: &SceneSpec,
+    run: &runner::RunOutcome,
+    submission: &Submission,
+) -> (SceneImage, std::collections::BTreeMap<String, Vec<u8>>) {
+    let none = std::collections::BTreeMap::new;
+    let check = plan::scene_image(scene);
     let entry = run
         .response
         .as_ref()
         .and_then(|r| r.scenes.iter().find(|s| s.name == scene.name));
     let Some(entry) = entry else {
-        return Err(Box::new(not_rendered(check, run)));
+        return (Err(Box::new(not_rendered(check, run))), none());
     };
     match &entry.outcome {
         SceneOutcome::Panicked {
@@ -507,84 +518,118 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                     .diagnose("panicked")
             };
             check.diagnostics = gpu_diagnostics(gpu_errors);
-            Err(Box::new(with_limit(check, run)))
+            (Err(Box::new(with_limit(check, run))), none())
         }
         SceneOutcome::Rendered {
             file,
             gpu_errors,
             outputs,
         } => {
+            let named = match named_outputs(outputs, run) {
+                Ok(named) => named,
+                Err(why) => return (Err(Box::new(check.fail(why))), none()),
+            };
             if !gpu_errors.is_empty() {
-                let first = crate::gpu_errors::translate_all(gpu_errors, 1);
-                let said = first
-                    .first()
-                    .map(|t| t.diagnostic.message.clone())
-                    .unwrap_or_default();
-                let mut check = check
-                    .fail(format!(
-                        "wgpu reported {} validation error(s) while building or drawing this \
-                         scene; the first: {said} (wgpu: {})",
-                        gpu_errors.len(),
-                        first
-                            .first()
-                            .and_then(|t| t.diagnostic.original.as_deref())
-                            .map(first_line_of_cause)
-                            .unwrap_or_default()
-                    ))
-                    .diagnose("gpu_validation_error")
-                    .hint("The full wgpu message is below; it names the call and the object (by its label) that is wrong.");
-                check.diagnostics = gpu_diagnostics(gpu_errors);
-                return Err(Box::new(with_limit(check, run)));
+                return (
+                    Err(Box::new(with_limit(gpu_failure(check, gpu_errors), run))),
+                    named,
+                );
             }
-            if !plain_file_name(file) {
-                return Err(Box::new(check.fail(format!(
-                    "The runner named an output file outside its folder: {file}."
-                ))));
-            }
-            let bytes = match std::fs::read(run.output_dir.join(file)) {
-                Ok(b) => b,
-                Err(e) => {
-                    return Err(Box::new(
-                        check.fail(format!("The scene's output {file} cannot be read: {e}.")),
-                    ));
-                }
-            };
-            let image = match images::from_raw(scene.width, scene.height, bytes) {
-                Ok(image) => image,
-                Err(e) => {
-                    return Err(Box::new(
-                        check
-                            .fail(format!("The scene's output is malformed: {e}."))
-                            .diagnose("malformed_output"),
-                    ))
-                }
-            };
-            let mut named = std::collections::BTreeMap::new();
-            for output in outputs {
-                if !plain_file_name(&output.file) {
-                    return Err(Box::new(check.fail(format!(
-                        "The runner named an output file outside its folder: {}.",
-                        output.file
-                    ))));
-                }
-                match std::fs::read(run.output_dir.join(&output.file)) {
-                    Ok(bytes) => {
-                        named.insert(output.name.clone(), bytes);
-                    }
-                    Err(e) => {
-                        return Err(Box::new(check.fail(format!(
-                            "The scene's output {} cannot be read: {e}.",
-                            output.file
-                        ))))
-                    }
-                }
-            }
-            Ok(SceneOutput {
-                image,
-                outputs: named,
-            })
+            (
+                read_image(scene, file, run, check).map(|image| SceneOutput {
+                    image,
+                    outputs: named,
+                }),
+                none(),
+            )
         }
     }
+}
+
+/// A scene during which wgpu reported errors: the causes in course language, once each,
+/// follow-on errors counted but not repeated.
+fn gpu_failure(check: CheckResult, gpu_errors: &[String]) -> CheckResult {
+    let shown = gpu_diagnostics(gpu_errors);
+    let said = shown
+        .first()
+        .map(|d| d.message.trim_end_matches('.').to_string())
+        .unwrap_or_default();
+    let follow_on = gpu_errors.len().saturating_sub(shown.len());
+    let more = match (shown.len(), follow_on) {
+        (0 | 1, 0) => String::new(),
+        (n, 0) => format!(" ({n} errors, each below)"),
+        (1, f) => format!(" ({f} more error(s) only followed from it)"),
+        (n, f) => format!(" ({n} errors, each below; {f} more only followed from them)"),
+    };
+    let mut check = check
+        .fail(format!(
+            "wgpu refused to build or draw this scene: {said}{more}."
+        ))
+        .diagnose("gpu_validation_error");
+    if shown.len() > 1 {
+        check = check.hint(
+            "Fix the first error first: each one above names the call and the object (by its label) that is wrong.",
+        );
+    }
+    check.diagnostics = shown;
+    check
+}
+
+/// The named outputs a scene's response lists, read from the run folder.
+fn named_outputs(
+    outputs: &[headless::protocol::OutputFile],
+    run: &runner::RunOutcome,
+) -> Result<std::collections::BTreeMap<String, Vec<u8>>, String> {
+    let mut named = std::collections::BTreeMap::new();
+    for output in outputs {
+        if !plain_file_name(&output.file) {
+            return Err(format!(
+                "The runner named an output file outside its folder: {}.",
+                output.file
+            ));
+        }
+        match std::fs::read(run.output_dir.join(&output.file)) {
+            Ok(bytes) => {
+                named.insert(output.name.clone(), bytes);
+            }
+            Err(e) => {
+                return Err(format!(
+                    "The scene's output {} cannot be read: {e}.",
+                    output.file
+                ))
+            }
+        }
+    }
+    Ok(named)
+}
+
+/// A scene's image from its raw file, checked against the scene's size.
+fn read_image(
+    scene: &SceneSpec,
+    file: &str,
+    run: &runner::RunOutcome,
+    check: CheckResult,
+) -> Result<RgbaImage, Box<CheckResult>> {
+    if !plain_file_name(file) {
+        return Err(Box::new(check.fail(format!(
+            "The runner named an output file outside its folder: {file}."
+        ))));
+    }
+    let bytes = match std::fs::read(run.output_dir.join(file)) {
+        Ok(b) => b,
+        Err(e) => {
+            return Err(Box::new(
+                check.fail(format!("The scene's output {file} cannot be read: {e}.")),
+            ));
+        }
+    };
+    images::from_raw(scene.width, scene.height, bytes).map_err(|e| {
+        Box::new(
+            check
+                .fail(format!("The scene's output is malformed: {e}."))
+                .diagnose("malformed_output"),
+        )
+    })
 }
 
 /// A scene that failed while the program ran into a resource limit: the limit is the likely
@@ -654,17 +699,6 @@ fn gpu_diagnostics(errors: &[String]) -> Vec<Diagnostic> {
         .collect()
 }
 
-/// The most specific line of a wgpu error ("Unable to find entry point 'vs_mian'"): wgpu puts
-/// the outermost context first and the cause last.
-fn first_line_of_cause(error: &str) -> String {
-    error
-        .lines()
-        .map(str::trim)
-        .rfind(|l| !l.is_empty())
-        .unwrap_or(error)
-        .to_string()
-}
-
 /// A panic location in the staged copy (`src/main.rs:12:5`) as the student's path.
 fn submission_location(location: &str, submission: &Submission) -> String {
     if location.starts_with("src/") {
@@ -683,40 +717,52 @@ pub fn grade_scenes(
     references: &References,
     exercise: &ExerciseSpec,
     scenes: &[SceneSpec],
-    images: &[SceneImage],
+    rendered: &Rendered,
     expected: &[RgbaImage],
     out_dir: &std::path::Path,
 ) -> anyhow::Result<Vec<CheckResult>> {
+    let images = &rendered.images;
     let first = images
         .first()
         .and_then(|i| i.as_ref().ok())
         .map(|o| &o.image);
     let mut checks = Vec::new();
+    // wgpu errors already said, by their course-language messages, with the scene that first
+    // showed them: a mistake that spoils every scene is explained once.
+    let mut said: Vec<(String, String)> = Vec::new();
     for (i, scene) in scenes.iter().enumerate() {
         let produced = match &images[i] {
             Err(check) => {
                 remove_artifacts(out_dir, &scene.name);
-                checks.push((**check).clone());
-                // The scene's facts still count towards the maximum: graded as missing.
-                for name in &scene.outputs {
-                    checks.push(crate::compare::facts::grade(exercise, scene, name, None));
-                }
-                if let Some(sim) = &scene.simulation {
-                    checks.push(crate::simulation::grade(scene, sim, None));
-                }
+                checks.push(once(check, scene, &mut said));
+                // The checks that needed the render say so; an output that came back anyway
+                // (made on the CPU before the failing draw) is still graded on its own.
+                let not_checked = format!(
+                    "Not checked: scene {} did not render (see above).",
+                    scene.name
+                );
+                let partial = rendered.partial_outputs.get(i);
                 if scene.grades_stages() {
                     for pass in &scene.chain {
-                        checks.push(
-                            stage_check(scene, pass).fail("Not graded: the scene did not render."),
-                        );
+                        checks.push(plan::stage(scene, pass).skip(not_checked.clone()));
                     }
+                }
+                if let Some(sim) = &scene.simulation {
+                    checks.push(plan::particles(scene, sim).skip(not_checked.clone()));
+                }
+                for name in &scene.outputs {
+                    let check = plan::output(scene, name);
+                    checks.push(match partial.and_then(|p| p.get(name)) {
+                        Some(bytes) => crate::compare::facts::grade(check, name, Some(bytes)),
+                        None => check.skip(not_checked.clone()),
+                    });
                 }
                 continue;
             }
             Ok(output) => output,
         };
         let actual = &produced.image;
-        let check = scene_check(scene);
+        let check = plan::scene_image(scene);
         let mut check = match scene.compare {
             CompareMode::Colour => {
                 colour::grade(check, actual, &expected[i], scene.tolerance.unwrap_or(2))
@@ -737,7 +783,8 @@ pub fn grade_scenes(
                     _ => None,
                 };
                 let ctx = picture::PictureContext {
-                    exercise: &exercise.id,
+                    texture: exercise.diagnoses(DiagnosisFamily::Texture),
+                    sdf: exercise.diagnoses(DiagnosisFamily::Sdf),
                     min_ssim: scene.min_ssim.unwrap_or(0.95),
                     variant: scene.variant.as_deref(),
                     animated: exercise.animated,
@@ -780,8 +827,7 @@ pub fn grade_scenes(
         // Named outputs are facts graded on their own (Exercise 4's checkerboard bytes).
         for name in &scene.outputs {
             checks.push(crate::compare::facts::grade(
-                exercise,
-                scene,
+                plan::output(scene, name),
                 name,
                 produced.outputs.get(name).map(Vec::as_slice),
             ));
@@ -790,15 +836,50 @@ pub fn grade_scenes(
     Ok(checks)
 }
 
-/// A pass of a post-processing chain, graded on its own.
-fn stage_check(scene: &SceneSpec, pass: &str) -> CheckResult {
-    let bonus = if scene.bonus { "bonus " } else { "" };
-    let mut check = CheckResult::new(
-        format!("stage:{}:{pass}", scene.name),
-        format!("{bonus}pass {pass} of scene {}", scene.name),
-        scene.stage_points,
+/// A scene that wgpu refused while an `interface:` check failed: one line naming that check,
+/// which already showed the mismatch at both places with file and line.
+fn blamed_on_interface(mut check: CheckResult, interface: Option<&str>) -> CheckResult {
+    let Some(title) = interface else {
+        return check;
+    };
+    if check.diagnosis.as_deref() != Some("gpu_validation_error") {
+        return check;
+    }
+    let wgpu = check
+        .diagnostics
+        .first()
+        .map(|d| format!(" (wgpu: {})", d.message.trim_end_matches('.')))
+        .unwrap_or_default();
+    check.message = format!(
+        "wgpu refused to build or draw this scene, as the mismatch under \"{title}\" above predicts{wgpu}."
     );
-    check.bonus = scene.bonus;
+    check.diagnostics.clear();
+    check.hints.clear();
+    check
+}
+
+/// A scene's failure as the report says it: a wgpu error that an earlier scene already showed
+/// becomes one line naming that scene, instead of the same explanation again.
+fn once(check: &CheckResult, scene: &SceneSpec, said: &mut Vec<(String, String)>) -> CheckResult {
+    let mut check = check.clone();
+    if check.diagnosis.as_deref() != Some("gpu_validation_error") {
+        return check;
+    }
+    let signature = check
+        .diagnostics
+        .iter()
+        .map(|d| d.message.as_str())
+        .collect::<Vec<_>>()
+        .join("\n");
+    match said.iter().find(|(s, _)| *s == signature) {
+        Some((_, first)) => {
+            check.message =
+                format!("wgpu refused it with the same error as scene {first} (see above).");
+            check.diagnostics.clear();
+            check.hints.clear();
+        }
+        None => said.push((signature, scene.name.clone())),
+    }
     check
 }
 
@@ -815,7 +896,7 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
     let failing: Vec<String> = stages
         .iter()
         .filter(|c| !c.passed)
-        .map(|c| c.name.rsplit(':').next().unwrap_or(&c.name).to_string())
+        .filter_map(|c| c.name.pass().map(str::to_string))
         .collect();
     let chain = scene.chain.join(" -> ");
     let (why, hint) = if scene.hidden {
@@ -860,7 +941,7 @@ fn grade_stages(
     let framework_scene = reference(&format!("{}.scene", scene.name))?;
     let mut checks = Vec::new();
     for (k, pass) in scene.chain.iter().enumerate() {
-        let check = stage_check(scene, pass);
+        let check = plan::stage(scene, pass);
         let stem = format!("{}.{pass}", scene.name);
         let actual = match produced.outputs.get(pass) {
             None => {

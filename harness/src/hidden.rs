@@ -77,6 +77,9 @@ pub fn scenes(exercise: &ExerciseSpec, seed: u64) -> Vec<SceneSpec> {
                 variant: template.variant.clone(),
                 chain: template.chain.clone(),
                 stage_points: 0.0,
+                // The checkerboard does not depend on the target: a hidden scene repeats the
+                // public fact, so it is worth nothing more.
+                output_points: 0.0,
                 chained_only: true,
                 bonus: false,
                 // A particle scene keeps its physics and gets a new initial state.

@@ -20,6 +20,14 @@ pub fn scene_file_hash(exercise: &str) -> Option<(String, String)> {
         .map(|body| (scene_file_path(exercise), sha256_hex(body.as_bytes())))
 }
 
+/// The reference fingerprint of an exercise of the compiled-in course; `None` for an
+/// exercise the course does not have.
+pub fn fingerprint(exercise: &str) -> Option<String> {
+    let course = crate::course::Course::load().ok()?;
+    let spec = course.exercise(exercise).ok()?;
+    Some(spec.reference_fingerprint())
+}
+
 /// `harness/course/EX.toml`.
 pub fn scene_file_path(exercise: &str) -> String {
     format!("harness/course/{exercise}.toml")
@@ -215,18 +223,53 @@ mod scene_file_tests {
     }
 
     #[test]
-    fn a_scene_file_that_changed_since_bless_is_refused_with_how_to_bless() {
+    fn a_version_1_manifest_migrates_only_the_scene_files_it_can_vouch_for() {
         let (path, hash) = super::scene_file_hash("ex2").unwrap();
         let same = references_with(&format!(r#"{{"{path}": "{hash}"}}"#));
         same.verify_scene_file("ex2").unwrap();
+        assert_eq!(
+            same.manifest().fingerprints.get("ex2"),
+            super::fingerprint("ex2").as_ref()
+        );
         let changed = references_with(&format!(r#"{{"{path}": "{}"}}"#, "0".repeat(64)));
         let e = changed.verify_scene_file("ex2").unwrap_err().to_string();
-        assert!(e.contains("harness/course/ex2.toml changed after"), "{e}");
+        assert!(e.contains("does not record the fingerprint"), "{e}");
         assert!(e.contains("bless ex2"), "{e}");
         let e = changed.load("ex2", "triangle").unwrap_err().to_string();
-        assert!(e.contains("changed after"), "{e}");
-        let unrecorded = references_with("{}");
-        let e = unrecorded.verify_scene_file("ex2").unwrap_err().to_string();
-        assert!(e.contains("does not record the hash"), "{e}");
+        assert!(e.contains("fingerprint"), "{e}");
+    }
+
+    #[test]
+    fn scenes_that_changed_since_bless_are_refused_but_hints_and_points_are_not_scenes() {
+        let course = crate::course::Course::load().unwrap();
+        let ex2 = course.exercise("ex2").unwrap();
+        let mut edited = ex2.clone();
+        edited.hints.push("a new hint".into());
+        edited.scenes[0].points += 1.0;
+        edited.scenes[0].min_ssim = Some(0.9);
+        edited.title.push('!');
+        assert_eq!(edited.reference_fingerprint(), ex2.reference_fingerprint());
+        let mut moved = ex2.clone();
+        moved.scenes[0].width += 64;
+        assert_ne!(moved.reference_fingerprint(), ex2.reference_fingerprint());
+
+        let dir = std::env::temp_dir().join(format!("kata-fingerprint-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("manifest.json"),
+            format!(
+                r#"{{"format_version": 2, "references": {{}}, "fingerprints": {{"ex2": "{}"}}}}"#,
+                moved.reference_fingerprint()
+            ),
+        )
+        .unwrap();
+        let stale = References::open(&dir).unwrap();
+        let e = stale.verify_scene_file("ex2").unwrap_err().to_string();
+        assert!(
+            e.contains("changed after its references were blessed"),
+            "{e}"
+        );
+        assert!(e.contains("bless ex2"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

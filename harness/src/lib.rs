@@ -4,6 +4,7 @@
 //! it and names the module for each step.
 
 pub mod cargo_build;
+pub mod check_id;
 pub mod commands;
 pub mod compare;
 pub mod contain;
@@ -20,6 +21,7 @@ pub mod kata_state;
 pub mod markers;
 pub mod metric;
 pub mod particles;
+pub mod plan;
 pub mod progress;
 pub mod reference;
 pub mod render;

@@ -236,6 +236,9 @@ enum DevCommand {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Rewrite reference/manifest.json in the current format (after a harness upgrade that
+    /// moved its keys), keeping every reference; nothing is re-rendered.
+    Migrate,
     /// Insert `// kata:solution begin/end` markers into solutions where their stubs differ.
     Mark {
         /// Exercise ids.
@@ -337,6 +340,7 @@ fn run() -> ExitCode {
                 commands::dev::run_check(&render.options(), !no_grading)
             }
             DevCommand::Mark { exercises, yes } => commands::dev::mark::run(&exercises, yes),
+            DevCommand::Migrate => commands::dev::migrate(),
         },
         Command::Hint { exercise, reset } => commands::hint::run(&exercise, reset),
         Command::Watch {

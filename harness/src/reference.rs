@@ -14,8 +14,10 @@ use std::path::{Path, PathBuf};
 /// File name of the manifest inside `reference/`.
 pub const MANIFEST_FILE: &str = "manifest.json";
 
-/// The manifest's shape version.
-pub const MANIFEST_VERSION: u32 = 1;
+/// The manifest's shape version: 2 records each exercise's reference fingerprint
+/// (`fingerprints`); version 1 recorded the hash of the whole course file (`scene_files`), and
+/// is migrated when read ([`Manifest::migrate`]).
+pub const MANIFEST_VERSION: u32 = 2;
 
 /// `reference/manifest.json`: every reference file with its hash and how it was made.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -24,11 +26,42 @@ pub struct Manifest {
     pub format_version: u32,
     /// One entry per reference file, keyed by its path inside `reference/` (`ex2/triangle.png`).
     pub references: BTreeMap<String, ReferenceEntry>,
-    /// SHA-256 of each exercise's scene file at bless time, keyed by its path
-    /// (`harness/course/ex2.toml`): references are only valid for the scenes they were made
-    /// from ([`crate::integrity`]).
+    /// Each exercise's reference fingerprint at bless time
+    /// ([`crate::course::ExerciseSpec::reference_fingerprint`]: what decides its references,
+    /// not its hints or points), keyed by exercise id: references are only valid for the scenes
+    /// they were made from.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub fingerprints: BTreeMap<String, String>,
+    /// Version 1's record: SHA-256 of each exercise's whole course file, keyed by its path
+    /// (`harness/course/ex2.toml`). Read only to migrate; never written.
+    #[serde(default, skip_serializing)]
     pub scene_files: BTreeMap<String, String>,
+}
+
+impl Manifest {
+    /// Moves version 1's `scene_files` to `fingerprints`: an exercise whose recorded file hash
+    /// is the compiled-in file's gets that file's fingerprint (its references were blessed from
+    /// exactly these scenes); any other is left unrecorded, and `check` then refuses its
+    /// references with how to restore or re-bless, as version 1 did.
+    pub fn migrate(&mut self) {
+        for (path, recorded) in std::mem::take(&mut self.scene_files) {
+            let Some(exercise) = path
+                .strip_prefix("harness/course/")
+                .and_then(|f| f.strip_suffix(".toml"))
+            else {
+                continue;
+            };
+            let Some((_, hash)) = crate::integrity::scene_file_hash(exercise) else {
+                continue;
+            };
+            if hash != recorded || self.fingerprints.contains_key(exercise) {
+                continue;
+            }
+            if let Some(fingerprint) = crate::integrity::fingerprint(exercise) {
+                self.fingerprints.insert(exercise.to_string(), fingerprint);
+            }
+        }
+    }
 }
 
 /// One reference file.
@@ -81,6 +114,8 @@ impl References {
             Ok(bytes) => serde_json::from_slice(&bytes)
                 .with_context(|| format!("{} is not a valid manifest", path.display()))?,
         };
+        let mut manifest = manifest;
+        manifest.migrate();
         Ok(References {
             dir: dir.to_path_buf(),
             manifest,
@@ -92,19 +127,21 @@ impl References {
         &self.manifest
     }
 
-    /// Refuses references made from other scenes than the harness's: the exercise's scene file
-    /// (compiled in) must hash as it did when the references were blessed.
+    /// Refuses references made from other scenes than the harness's: the exercise's reference
+    /// fingerprint (from the compiled-in course) must be the one recorded when they were
+    /// blessed.
     pub fn verify_scene_file(&self, exercise: &str) -> anyhow::Result<()> {
-        let Some((path, hash)) = crate::integrity::scene_file_hash(exercise) else {
+        let Some(fingerprint) = crate::integrity::fingerprint(exercise) else {
             return Ok(());
         };
-        match self.manifest.scene_files.get(&path) {
-            Some(recorded) if *recorded == hash => Ok(()),
+        let path = crate::integrity::scene_file_path(exercise);
+        match self.manifest.fingerprints.get(exercise) {
+            Some(recorded) if *recorded == fingerprint => Ok(()),
             Some(_) => bail!(
-                "{path} changed after the references of {exercise} were blessed (its hash no longer matches reference/{MANIFEST_FILE}), so they may not show what its scenes now ask for. Restore it with `git checkout -- {path}` and rebuild, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
+                "the scenes of {exercise} in {path} changed after its references were blessed (their sizes, times, variants, chains or simulations no longer match the fingerprint in reference/{MANIFEST_FILE}), so the references may not show what the scenes now ask for. Restore it with `git checkout -- {path}` and rebuild, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
             ),
             None => bail!(
-                "reference/{MANIFEST_FILE} does not record the hash of {path}, so the references of {exercise} cannot be checked against its scenes. Restore the manifest with `git checkout -- reference/`, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
+                "reference/{MANIFEST_FILE} does not record the fingerprint of {exercise}'s scenes ({path}), so its references cannot be checked against them. Restore the manifest with `git checkout -- reference/`, or (instructors) re-bless with `cargo run -p harness -- bless {exercise}`"
             ),
         }
     }
@@ -170,8 +207,10 @@ impl References {
             std::fs::create_dir_all(path.parent().expect("has a parent"))?;
             std::fs::write(&path, &png).with_context(|| format!("writing {}", path.display()))?;
         }
-        if let Some((path, hash)) = crate::integrity::scene_file_hash(exercise) {
-            self.manifest.scene_files.insert(path, hash);
+        if let Some(fingerprint) = crate::integrity::fingerprint(exercise) {
+            self.manifest
+                .fingerprints
+                .insert(exercise.to_string(), fingerprint);
         }
         self.manifest.references.insert(
             relative,

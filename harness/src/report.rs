@@ -1,5 +1,6 @@
 //! The grade report: the one model every output format (text, JSON) renders.
 
+use crate::check_id::CheckId;
 use crate::diagnostic::Diagnostic;
 use headless::protocol::AdapterReport;
 use serde::{Deserialize, Serialize};
@@ -31,9 +32,9 @@ pub struct Artifact {
 /// One graded check: a gate (files, WGSL, build) worth no points, or a scene worth points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CheckResult {
-    /// Stable identifier: `files`, `wgsl:shader.wgsl`, `entry-points:shader.wgsl`, `build`,
-    /// `scene:NAME`.
-    pub name: String,
+    /// Stable identifier, e.g. `files`, `wgsl:shader.wgsl`, `scene:NAME` (see [`CheckId`]);
+    /// JSON holds its text form.
+    pub name: CheckId,
     /// What the check is about, in a few words.
     pub title: String,
     /// `verdict == Pass`, for readers that want a bool.
@@ -77,7 +78,7 @@ pub struct Metric {
 
 impl CheckResult {
     /// A check worth `max_score` points, not yet decided (a failure with no message).
-    pub fn new(name: impl Into<String>, title: impl Into<String>, max_score: f64) -> Self {
+    pub fn new(name: impl Into<CheckId>, title: impl Into<String>, max_score: f64) -> Self {
         CheckResult {
             name: name.into(),
             title: title.into(),
@@ -179,6 +180,19 @@ pub struct GradeReport {
     pub checks: Vec<CheckResult>,
     /// Phase timings.
     pub timings: Timings,
+    /// The course workspace graded against, and how the harness found it; `None` in reports
+    /// made before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace: Option<WorkspaceReport>,
+}
+
+/// Which course workspace a report was graded against (its exercises, references and course).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorkspaceReport {
+    /// The workspace's root folder.
+    pub root: String,
+    /// `environment` (KATA_WORKSPACE), `current-directory`, or `compiled-in`.
+    pub found_by: crate::workspace::FoundBy,
 }
 
 impl GradeReport {
@@ -209,7 +223,17 @@ impl GradeReport {
             adapter,
             checks,
             timings,
+            workspace: None,
         }
+    }
+
+    /// Records the workspace graded against.
+    pub fn in_workspace(mut self, workspace: &crate::workspace::Workspace) -> Self {
+        self.workspace = Some(WorkspaceReport {
+            root: workspace.root.display().to_string(),
+            found_by: workspace.found_by,
+        });
+        self
     }
 
     /// The first check that did not pass, for one-line summaries.

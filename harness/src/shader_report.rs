@@ -72,7 +72,11 @@ pub fn check_and_render(exercise: &ExerciseSpec, file: &str, bytes: &[u8]) -> Sh
 /// reads back as the same report. Returns the first promise broken.
 pub fn broken_promise(out: &ShaderReport) -> Option<String> {
     let report = &out.report;
-    let Some(wgsl) = report.checks.iter().find(|c| c.name.starts_with("wgsl:")) else {
+    let Some(wgsl) = report
+        .checks
+        .iter()
+        .find(|c| matches!(c.name, crate::check_id::CheckId::Wgsl(_)))
+    else {
         return Some("no wgsl: check in the report".into());
     };
     let errors = wgsl

@@ -54,19 +54,7 @@ pub fn grade(
     sim: &SimulationSpec,
     outputs: Option<&BTreeMap<String, Vec<u8>>>,
 ) -> CheckResult {
-    let mut check = CheckResult::new(
-        format!("particles:{}", scene.name),
-        format!(
-            "particles of scene {} ({} particles, {} steps, {})",
-            scene.name,
-            sim.particles,
-            sim.steps,
-            sim.effects.join("+")
-        ),
-        sim.points,
-    );
-    check.hidden = scene.hidden;
-    check.bonus = scene.bonus;
+    let check = crate::plan::particles(scene, sim);
     let Some(outputs) = outputs else {
         return check.skip("Not run: the scene did not finish.");
     };

@@ -72,7 +72,7 @@ impl SubmissionRow {
                 .checks
                 .iter()
                 .map(|c| CheckRow {
-                    name: c.name.clone(),
+                    name: c.name.to_string(),
                     verdict: c.verdict,
                     score: c.score,
                     max_score: c.max_score,

@@ -1,24 +1,80 @@
 //! Where things are: the course workspace and the folders the harness reads and writes.
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The course workspace the harness belongs to. The harness only writes under `target/kata/`
-/// (and `reference/`, when an instructor blesses).
+/// The course workspace being graded. The harness only writes under `target/kata/` (and
+/// `reference/`, when an instructor blesses).
 #[derive(Debug, Clone)]
 pub struct Workspace {
     /// The folder holding the workspace `Cargo.toml`.
     pub root: PathBuf,
+    /// How it was found, for the report.
+    pub found_by: FoundBy,
+}
+
+/// How the harness found its workspace ([`Workspace::locate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FoundBy {
+    /// `KATA_WORKSPACE` named it.
+    Environment,
+    /// The current directory is in it (found upward, as cargo finds its workspace).
+    CurrentDirectory,
+    /// Neither: the folder this harness was compiled in. A `target/` restored from another
+    /// checkout (a CI cache, a copied folder) would then grade that checkout, so the report says
+    /// so.
+    CompiledIn,
+}
+
+impl FoundBy {
+    /// In words, for the text report.
+    pub fn words(self) -> &'static str {
+        match self {
+            FoundBy::Environment => "from KATA_WORKSPACE",
+            FoundBy::CurrentDirectory => "from the current directory",
+            FoundBy::CompiledIn => {
+                "where this harness was compiled (run it from inside the course, or set KATA_WORKSPACE)"
+            }
+        }
+    }
+}
+
+/// Whether `dir` is a course workspace: a Cargo workspace with the course's files.
+fn is_course(dir: &Path) -> bool {
+    dir.join("harness/course/course.toml").is_file()
+        && std::fs::read_to_string(dir.join("Cargo.toml")).is_ok_and(|t| t.contains("[workspace]"))
 }
 
 impl Workspace {
-    /// The workspace this harness was built in. `KATA_WORKSPACE` overrides it (for a harness
-    /// binary copied elsewhere).
+    /// The workspace to grade: `KATA_WORKSPACE` when set (an explicit choice wins, as cargo's
+    /// own variables do; tests grade scratch copies of the course this way); else the course
+    /// the current directory is in, found upward; else the folder this harness was compiled in.
     pub fn locate() -> Workspace {
-        let root = std::env::var_os("KATA_WORKSPACE")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".."));
+        let (root, found_by) = if let Some(dir) = std::env::var_os("KATA_WORKSPACE") {
+            (PathBuf::from(dir), FoundBy::Environment)
+        } else if let Some(dir) = std::env::current_dir().ok().and_then(|cwd| {
+            cwd.ancestors()
+                .find(|d| is_course(d))
+                .map(Path::to_path_buf)
+        }) {
+            (dir, FoundBy::CurrentDirectory)
+        } else {
+            (
+                Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),
+                FoundBy::CompiledIn,
+            )
+        };
         let root = root.canonicalize().unwrap_or(root);
-        Workspace { root }
+        Workspace { root, found_by }
+    }
+
+    /// The workspace at `root`, as named by the caller (tests, tools).
+    pub fn at(root: &Path) -> Workspace {
+        Workspace {
+            root: root.canonicalize().unwrap_or_else(|_| root.to_path_buf()),
+            found_by: FoundBy::Environment,
+        }
     }
 
     /// The students' stubs.
@@ -53,5 +109,24 @@ impl Workspace {
             Ok(rel) => rel.display().to_string(),
             Err(_) => path.display().to_string(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_course_is_recognised_by_its_files_and_found_upward() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        assert!(is_course(&root));
+        assert!(!is_course(&root.join("harness")));
+        let found = root
+            .join("harness/src")
+            .ancestors()
+            .find(|d| is_course(d))
+            .map(|d| d.canonicalize().unwrap());
+        assert_eq!(found, Some(root.canonicalize().unwrap()));
+        assert!(!is_course(Path::new("/")));
     }
 }

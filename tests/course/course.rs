@@ -3,11 +3,21 @@
 
 use crate::support::{check, harness, harness_with_env};
 
-const EXERCISES: [&str; 7] = ["ex1", "ex2", "ex3", "ex4", "ex5", "ex6", "ex7"];
+/// The course's exercise ids, in course order, from the course itself: a new exercise is
+/// covered by its course file alone.
+fn exercises() -> Vec<String> {
+    harness::course::Course::load()
+        .unwrap()
+        .exercises
+        .into_iter()
+        .map(|e| e.id)
+        .collect()
+}
 
 #[test]
 fn every_solution_scores_full_marks() {
-    for ex in EXERCISES {
+    for ex in exercises() {
+        let ex = ex.as_str();
         let run = harness(&["check", ex, "--solution", "--format", "json", "-q"]);
         assert_eq!(run.code(), 0, "{}", run.explain());
         let report = run.json();
@@ -82,7 +92,8 @@ fn every_stub_fails_and_names_what_is_missing() {
 #[test]
 fn stubs_have_todo_markers_and_the_course_has_hints() {
     let root = crate::support::root();
-    for ex in EXERCISES {
+    for ex in exercises() {
+        let ex = ex.as_str();
         // The marker is in src/main.rs, or in the shaders where the Rust is the framework's
         // (ex7: headless::sdf).
         let folder = root.join("exercises").join(ex);
@@ -100,7 +111,8 @@ fn stubs_have_todo_markers_and_the_course_has_hints() {
     }
     let run = harness(&["list"]);
     assert_eq!(run.code(), 0, "{}", run.explain());
-    for ex in EXERCISES {
+    for ex in exercises() {
+        let ex = ex.as_str();
         assert!(run.stdout().contains(ex), "{}", run.explain());
     }
 }
@@ -150,7 +162,7 @@ fn check_all_grades_every_solution_in_course_order() {
         .iter()
         .map(|r| r["exercise"].as_str().unwrap().to_string())
         .collect();
-    assert_eq!(ids, EXERCISES);
+    assert_eq!(ids, exercises());
 }
 
 #[test]

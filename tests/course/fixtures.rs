@@ -4,6 +4,9 @@
 
 use crate::support::{check, fixtures, harness, listing, materialise};
 
+/// A terminal screen: the most lines a report for one mistake may take.
+const MAX_REPORT_LINES: usize = 50;
+
 fn run_fixtures(exercise: &str) {
     let names = fixtures(exercise);
     assert!(!names.is_empty(), "no fixtures for {exercise}");
@@ -58,6 +61,21 @@ fn run_fixtures(exercise: &str) {
                         c["message"]
                     ));
                 }
+            }
+        }
+        // One mistake, one screen: the text report a student reads for a fixture fits in
+        // MAX_REPORT_LINES (rendered from this same report, as `check` prints it).
+        if let Ok(parsed) = serde_json::from_value::<harness::report::GradeReport>(report.clone()) {
+            let text = harness::render::reports(
+                harness::render::Format::Text,
+                &[parsed],
+                &harness::render::style::Style::plain(),
+            );
+            let lines = text.lines().count();
+            if lines > MAX_REPORT_LINES {
+                problems.push(format!(
+                    "the text report has {lines} lines, more than a screen ({MAX_REPORT_LINES}):\n{text}"
+                ));
             }
         }
         if expect.public_passes {

@@ -88,6 +88,7 @@ fn json_report_for_swapped_channels() {
             ".timings" => "[timings]",
             ".submission" => "[submission]",
             ".checks[].artifacts[].path" => "[path]",
+            ".workspace.root" => "[workspace]",
         })
     });
 }

@@ -250,6 +250,7 @@ pub fn gpu_particles(
         outputs: Vec::new(),
         chain: Vec::new(),
         stage_points: 0.0,
+        output_points: 0.0,
         chained_only: false,
         hidden: false,
         simulation: Some(SimulationSpec {

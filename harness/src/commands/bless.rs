@@ -148,14 +148,14 @@ fn preview(
         let adapter = rendered
             .adapter
             .context("the solution's run reported no adapter")?;
-        // The scene file's hash is part of what a bless records: a changed or unrecorded one
+        // The scenes' fingerprint is part of what a bless records: a changed or unrecorded one
         // is a change to write even when every image is the same.
-        let scene_file_stale = match crate::integrity::scene_file_hash(id) {
-            Some((path, hash)) => {
-                let recorded = references.manifest().scene_files.get(&path);
+        let scene_file_stale = match crate::integrity::fingerprint(id) {
+            Some(hash) => {
+                let recorded = references.manifest().fingerprints.get(id.as_str());
                 if recorded != Some(&hash) {
                     let what = if recorded.is_some() { "changed" } else { "new" };
-                    println!("reference/{MANIFEST_FILE}  hash of {path} {what}");
+                    println!("reference/{MANIFEST_FILE}  fingerprint of {id}'s scenes {what}");
                 }
                 recorded != Some(&hash)
             }

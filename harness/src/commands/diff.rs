@@ -90,7 +90,7 @@ fn diff(
                 &references,
                 exercise,
                 &exercise.scenes,
-                &rendered.images,
+                rendered,
                 &expected,
                 &work,
             )?;
@@ -118,7 +118,7 @@ fn diff(
                 .iter()
                 .enumerate()
                 .map(|(i, scene)| {
-                    let not_run = Err(Box::new(CheckResult::new("", "", 0.0).fail(why.clone())));
+                    let not_run = Err(Box::new(crate::plan::scene_image(scene).fail(why.clone())));
                     let mut d = scene_diff(
                         scene,
                         &not_run,
@@ -233,7 +233,7 @@ pub fn render(
 fn group_by_scene(checks: Vec<CheckResult>) -> Vec<Vec<CheckResult>> {
     let mut groups: Vec<Vec<CheckResult>> = Vec::new();
     for check in checks {
-        if check.name.starts_with("scene:") || groups.is_empty() {
+        if matches!(check.name, crate::check_id::CheckId::Scene(_)) || groups.is_empty() {
             groups.push(Vec::new());
         }
         groups.last_mut().expect("pushed").push(check);

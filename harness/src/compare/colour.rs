@@ -198,7 +198,7 @@ mod tests {
             img.put_pixel(x, 10, image::Rgba([0, 0, 0, 255]));
         }
         let r = grade(
-            CheckResult::new("c", "c", 1.0),
+            CheckResult::new("scene:c", "c", 1.0),
             &img,
             &solid([100, 149, 237, 255]),
             2,

@@ -6,13 +6,8 @@
 //! (with an even number of cells, a checkerboard with its colours swapped and one flipped upside
 //! down are the same picture) is named exactly here, with the first pixel that differs.
 
-use crate::course::{ExerciseSpec, SceneSpec};
+use crate::course::SceneSpec;
 use crate::report::CheckResult;
-
-/// Points for the checkerboard's bytes: the quad scene's image has the rest of its points.
-/// Hidden scenes repeat the same fact (the checkerboard does not depend on the target), so there
-/// it is worth nothing more.
-pub const CHECKERBOARD_POINTS: f64 = 3.0;
 
 /// The course's call, `make_checkerboard(256, 256, 32)`: width, height, cell size.
 pub const COURSE_CHECKERBOARD: (u32, u32, u32) = (256, 256, 32);
@@ -21,33 +16,29 @@ pub const COURSE_CHECKERBOARD: (u32, u32, u32) = (256, 256, 32);
 const LIGHT: u8 = 255;
 const DARK: u8 = 80;
 
-/// Grades one named output of a scene; `bytes` is `None` when the submission did not produce it.
-pub fn grade(
-    exercise: &ExerciseSpec,
-    scene: &SceneSpec,
-    name: &str,
-    bytes: Option<&[u8]>,
-) -> CheckResult {
-    let title = match name {
+/// The facts the grader knows, by the output name a scene lists in `outputs`.
+pub const FACTS: [&str; 1] = ["checkerboard"];
+
+/// The title of the `output:SCENE:NAME` check.
+pub fn title(name: &str, scene: &SceneSpec) -> String {
+    match name {
         "checkerboard" if scene.hidden => format!(
             "make_checkerboard(256, 256, 32) returns the course's bytes (hidden scene {})",
             scene.name
         ),
         "checkerboard" => "make_checkerboard(256, 256, 32) returns the course's bytes".to_string(),
         _ => format!("{name} of scene {}", scene.name),
-    };
-    let points = match (exercise.id.as_str(), name) {
-        ("ex4", "checkerboard") if !scene.hidden => CHECKERBOARD_POINTS,
-        _ => 0.0,
-    };
-    let mut check = CheckResult::new(format!("output:{}:{name}", scene.name), title, points);
-    check.hidden = scene.hidden;
-    check.bonus = scene.bonus;
-    match (exercise.id.as_str(), name) {
-        ("ex4", "checkerboard") => grade_checkerboard(check, bytes),
+    }
+}
+
+/// Grades one named output; `check` is the planned `output:` check, `bytes` is `None` when
+/// the submission did not produce it. Which fact grades it is the output's name (the course
+/// loader refuses names not in [`FACTS`]); its points are the scene's `output_points`.
+pub fn grade(check: CheckResult, name: &str, bytes: Option<&[u8]>) -> CheckResult {
+    match name {
+        "checkerboard" => grade_checkerboard(check, bytes),
         _ => check.fail(format!(
-            "the harness has no grader for output `{name}` of {} (a course.toml error)",
-            exercise.id
+            "the harness has no grader for output `{name}` (a course file error)"
         )),
     }
 }

@@ -13,8 +13,10 @@ const SAME_SHAPE_IOU: f64 = 0.9;
 
 /// What the picture check knows beyond the two images.
 pub struct PictureContext<'a> {
-    /// The exercise id, for the diagnoses that only one exercise has (see `texture.rs`).
-    pub exercise: &'a str,
+    /// The texture diagnoses apply (`diagnoses = ["texture"]` in the course file).
+    pub texture: bool,
+    /// The signed distance field diagnoses and edge band apply (`diagnoses = ["sdf"]`).
+    pub sdf: bool,
     /// The pass mark.
     pub min_ssim: f64,
     /// The scene's variant (`frame.variant`): exercise 7's placement of the glyph.
@@ -67,7 +69,7 @@ pub fn grade(
         .unwrap_or(f64::NAN);
     let mut check = with_metrics(check, &score, ctx.min_ssim).metric("ssim_whole_image", whole);
     // Exercise 7 also grades the anti-aliasing band's width (compare/sdf.rs).
-    let bands = super::sdf::measure(ctx.exercise, ctx.variant, actual, expected);
+    let bands = super::sdf::measure(ctx.sdf, ctx.variant, actual, expected);
     if let Some(b) = bands {
         check = check
             .metric("edge_band_px", b.actual)
@@ -135,9 +137,7 @@ fn explain(
                  submit the encoder with gpu.queue.submit.",
             );
     }
-    if let Some((code, why, hint)) =
-        super::sdf::diagnose(ctx.exercise, ctx.variant, actual, expected)
-    {
+    if let Some((code, why, hint)) = super::sdf::diagnose(ctx.sdf, ctx.variant, actual, expected) {
         return check
             .fail(format!("{headline} {why}"))
             .diagnose(code)
@@ -168,7 +168,7 @@ fn explain(
             .diagnose("uniform")
             .hint("Check the clear colour of the render pass and that the draw call runs.");
     }
-    if let Some((code, why, hint)) = super::texture::diagnose(ctx.exercise, actual, expected) {
+    if let Some((code, why, hint)) = super::texture::diagnose(ctx.texture, actual, expected) {
         return check
             .fail(format!("{headline} {why}"))
             .diagnose(code)

@@ -48,20 +48,21 @@ impl EdgeBands {
     }
 }
 
-/// How a scene of exercise 7 shows the glyph, from its variant.
-fn placement(exercise: &str, variant: Option<&str>) -> Option<Placement> {
-    (exercise == "ex7").then(|| Placement::parse(variant).ok())?
+/// How a scene shows the glyph, from its variant, where the exercise's course file switches
+/// the `sdf` diagnoses on (`applies`).
+fn placement(applies: bool, variant: Option<&str>) -> Option<Placement> {
+    applies.then(|| Placement::parse(variant).ok())?
 }
 
-/// The bands of a fill scene of exercise 7; `None` for other scenes and exercises, or where
-/// either image has too little edge to measure.
+/// The bands of a fill scene of an exercise with the `sdf` diagnoses (`applies`); `None` for
+/// other scenes and exercises, or where either image has too little edge to measure.
 pub fn measure(
-    exercise: &str,
+    applies: bool,
     variant: Option<&str>,
     actual: &RgbaImage,
     expected: &RgbaImage,
 ) -> Option<EdgeBands> {
-    let placement = placement(exercise, variant)?;
+    let placement = placement(applies, variant)?;
     if placement.effect != Effect::Fill || actual.dimensions() != expected.dimensions() {
         return None;
     }
@@ -73,14 +74,15 @@ pub fn measure(
     })
 }
 
-/// The mistake that explains a failing scene of exercise 7, if one does.
+/// The mistake that explains a failing scene of an exercise with the `sdf` diagnoses
+/// (`applies`), if one does.
 pub fn diagnose(
-    exercise: &str,
+    applies: bool,
     variant: Option<&str>,
     actual: &RgbaImage,
     expected: &RgbaImage,
 ) -> Option<Diagnosis> {
-    let placement = placement(exercise, variant)?;
+    let placement = placement(applies, variant)?;
     if actual.dimensions() != expected.dimensions() {
         return None;
     }
@@ -356,18 +358,18 @@ mod tests {
     }
 
     fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
-        diagnose("ex7", Some("effect=fill scale=0.75"), actual, expected).map(|d| d.0)
+        diagnose(true, Some("effect=fill scale=0.75"), actual, expected).map(|d| d.0)
     }
 
     #[test]
     fn the_band_is_measured_in_pixels_across_the_edge() {
         for ramp in [1.5, 3.0, 6.0] {
-            let b = measure("ex7", None, &disc(ramp, false), &disc(1.5, false)).unwrap();
+            let b = measure(true, None, &disc(ramp, false), &disc(1.5, false)).unwrap();
             // The partly covered share of a linear ramp is 1 - 2 * PARTIAL of it.
             let want = ramp * (1.0 - 2.0 * PARTIAL);
             assert!((b.actual - want).abs() < 0.1 * want, "{ramp}: {b:?}");
         }
-        let hard = measure("ex7", None, &disc(0.0, false), &disc(1.5, false)).unwrap();
+        let hard = measure(true, None, &disc(0.0, false), &disc(1.5, false)).unwrap();
         assert_eq!(hard.actual, 0.0);
     }
 
@@ -386,7 +388,7 @@ mod tests {
     #[test]
     fn the_message_names_the_width_and_the_size() {
         let (_, why, hint) = diagnose(
-            "ex7",
+            true,
             Some("scale=7.03125"),
             &disc(14.0, false),
             &disc(1.5, false),
@@ -398,10 +400,10 @@ mod tests {
     }
 
     #[test]
-    fn other_exercises_and_the_outline_have_no_band() {
+    fn exercises_without_the_family_and_the_outline_have_no_band() {
         let (a, e) = (disc(6.0, false), disc(1.5, false));
-        assert!(measure("ex4", None, &a, &e).is_none());
-        assert!(measure("ex7", Some("effect=outline"), &a, &e).is_none());
-        assert!(diagnose("ex2", None, &a, &e).is_none());
+        assert!(measure(false, None, &a, &e).is_none());
+        assert!(measure(true, Some("effect=outline"), &a, &e).is_none());
+        assert!(diagnose(false, None, &a, &e).is_none());
     }
 }

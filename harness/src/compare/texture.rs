@@ -33,9 +33,10 @@ const GREY_LEVELS: u8 = 3;
 const BLURRED: f64 = 0.02;
 const SHARP: f64 = 0.005;
 
-/// The texture mistake that explains `actual`, if the exercise has textures and one does.
-pub fn diagnose(exercise: &str, actual: &RgbaImage, expected: &RgbaImage) -> Option<Diagnosis> {
-    if exercise != "ex4" || actual.dimensions() != expected.dimensions() {
+/// The texture mistake that explains `actual`, if the exercise's course file switches the
+/// `texture` diagnoses on (`applies`) and one does.
+pub fn diagnose(applies: bool, actual: &RgbaImage, expected: &RgbaImage) -> Option<Diagnosis> {
+    if !applies || actual.dimensions() != expected.dimensions() {
         return None;
     }
     let bg = rgb3(expected, 0, 0);
@@ -608,13 +609,13 @@ mod tests {
     }
 
     fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
-        diagnose("ex4", actual, expected).map(|d| d.0)
+        diagnose(true, actual, expected).map(|d| d.0)
     }
 
     #[test]
-    fn other_exercises_get_no_texture_diagnosis() {
+    fn exercises_without_the_family_get_no_texture_diagnosis() {
         let expected = board(checker(255, 80));
-        assert_eq!(diagnose("ex2", &board(|_, _| [255; 4]), &expected), None);
+        assert_eq!(diagnose(false, &board(|_, _| [255; 4]), &expected), None);
     }
 
     #[test]
@@ -643,7 +644,7 @@ mod tests {
                 Rgba(BG)
             }
         });
-        let d = diagnose("ex4", &small, &expected).unwrap();
+        let d = diagnose(true, &small, &expected).unwrap();
         assert_eq!(d.0, "wrong_quad_size");
         assert!(d.1.contains("x from -0.38 to 0.38"), "{}", d.1);
     }
@@ -680,7 +681,7 @@ mod tests {
         });
         assert_eq!(code(&blurred, &expected), Some("wrong_filter"));
         let sheared = board(|u, v| checker(255, 80)((u + 3 * v) % 64, v));
-        let d = diagnose("ex4", &sheared, &expected).unwrap();
+        let d = diagnose(true, &sheared, &expected).unwrap();
         assert_eq!(d.0, "texture_sheared");
         assert!(d.1.contains("shifted about 3 pixels"), "{}", d.1);
         let small_cells = board(|u, v| checker(255, 80)(u * 2, v * 2));

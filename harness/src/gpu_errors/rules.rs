@@ -299,6 +299,37 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             ],
         ));
     }
+    // `queue.write_texture` with fewer bytes than the copy needs: "Copy of 0..262144 would end
+    // up overrunning the bounds of the Source buffer of size 196608".
+    if let Some(line) = p.line("would end up overrunning the bounds of the Source buffer") {
+        let needed = between(line, "..", " would").and_then(|n| n.trim().parse::<u64>().ok());
+        let given = number_after(line, "buffer of size");
+        let mut message = format!(
+            "{} copies more bytes than the data you gave it holds",
+            p.call
+        );
+        let mut hints = Vec::new();
+        if let (Some(needed), Some(given)) = (needed, given) {
+            message = format!("{} needs {needed} bytes but the data holds {given}", p.call);
+            // The course's textures are RGBA8: 4 bytes a pixel. Data of 3 bytes a pixel is the
+            // classic missing alpha byte.
+            if needed % 4 == 0 && given * 4 == needed * 3 {
+                message.push_str(
+                    ": 3 bytes per pixel, where an Rgba8 texture needs 4 (red, green, blue and alpha)",
+                );
+                hints.push(
+                    "Push an alpha byte (255) after red, green and blue for every pixel of the texture's data.".into(),
+                );
+            } else if needed > 0 && given > 0 {
+                hints.push(format!(
+                    "The copy covers bytes_per_row x rows_per_image; the data must hold that many bytes ({needed}), {:.2} times what it holds.",
+                    needed as f64 / given as f64
+                ));
+            }
+        }
+        hints.push("An Rgba8 texture of W x H pixels needs 4 * W * H bytes, with bytes_per_row: Some(4 * W).".into());
+        return Some(("copy_overrun", message, hints));
+    }
     None
 }
 

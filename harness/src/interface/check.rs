@@ -49,11 +49,7 @@ pub fn grade_check(
         vertex_entry: vertex_entry.as_deref(),
     };
     let diagnostics = check(&shader, &rust, vertex_files);
-    let result = CheckResult::new(
-        format!("interface:{}", spec.file),
-        format!("{} matches what the Rust binds", spec.file),
-        0.0,
-    );
+    let result = crate::plan::interface(&spec.file);
     let errors: Vec<_> = diagnostics
         .iter()
         .filter(|d| d.severity == Severity::Error)

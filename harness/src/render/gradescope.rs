@@ -86,7 +86,7 @@ pub fn render(reports: &[GradeReport]) -> String {
                 },
                 extra_data: TestData {
                     exercise: report.exercise.clone(),
-                    check: check.name.clone(),
+                    check: check.name.to_string(),
                     verdict: check.verdict,
                     diagnosis: check.diagnosis.clone(),
                 },

@@ -134,7 +134,7 @@ fn write_case(out: &mut String, report: &GradeReport, check: &CheckResult, inden
         out,
         "{indent}<testcase classname=\"{}\" name=\"{}\">",
         escape_attribute(&report.exercise),
-        escape_attribute(&check.name)
+        escape_attribute(&check.name.to_string())
     );
     let mut properties = vec![
         ("title".to_string(), check.title.clone()),

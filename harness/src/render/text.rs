@@ -34,6 +34,17 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         fmt_points(report.score),
         fmt_points(report.max_score)
     );
+    // Where the course came from, when it was not the folder the student is in: a harness run
+    // from elsewhere grades another checkout's exercises, and should say so.
+    if let Some(ws) = &report.workspace {
+        if ws.found_by != crate::workspace::FoundBy::CurrentDirectory {
+            let _ = writeln!(
+                out,
+                "{}",
+                style.dim(&format!("course: {} ({})", ws.root, ws.found_by.words()))
+            );
+        }
+    }
     out
 }
 
@@ -85,7 +96,15 @@ fn check_body(check: &CheckResult, style: &Style) -> String {
                 .position()
                 .map(|p| format!("{p}: "))
                 .unwrap_or_default();
-            let _ = writeln!(body, "{at}{}", diagnostic.message);
+            // A cause the check's message already states is not said twice: only where it
+            // is and the tool's own words follow.
+            if !check
+                .message
+                .contains(diagnostic.message.trim_end_matches('.'))
+                || !at.is_empty()
+            {
+                let _ = writeln!(body, "{at}{}", diagnostic.message);
+            }
             if let Some(original) = &diagnostic.original {
                 if original != &diagnostic.message {
                     for line in original.trim_end().lines() {

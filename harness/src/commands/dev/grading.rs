@@ -43,20 +43,21 @@ pub fn judge_solution(exercise: &ExerciseSpec, report: &GradeReport) -> Vec<Find
         .iter()
         .filter(|c| c.verdict != Verdict::Pass)
         .map(|c| {
-            let reference = c
-                .name
-                .strip_prefix("scene:")
-                .and_then(|scene| exercise.scenes.iter().find(|s| s.name == scene))
-                .filter(|s| s.compare != CompareMode::Points)
-                .map(|s| {
-                    format!(
-                        " (so reference/{}/{}.png does not re-render within its threshold: if the \
+            let reference = match &c.name {
+                crate::check_id::CheckId::Scene(scene) => Some(scene),
+                _ => None,
+            }
+            .and_then(|scene| exercise.scenes.iter().find(|s| s.name == *scene))
+            .filter(|s| s.compare != CompareMode::Points)
+            .map(|s| {
+                format!(
+                    " (so reference/{}/{}.png does not re-render within its threshold: if the \
                          solution changed on purpose, re-bless with `cargo run -p harness -- \
                          bless {}`)",
-                        exercise.id, s.name, exercise.id
-                    )
-                })
-                .unwrap_or_default();
+                    exercise.id, s.name, exercise.id
+                )
+            })
+            .unwrap_or_default();
             Finding::new(
                 "solution-passes",
                 format!("solutions/{}", exercise.id),
@@ -81,7 +82,7 @@ pub fn reference_lines(exercise: &ExerciseSpec, report: &GradeReport) -> Vec<Str
             let check = report
                 .checks
                 .iter()
-                .find(|c| c.name == format!("scene:{}", scene.name))?;
+                .find(|c| c.name == crate::check_id::CheckId::Scene(scene.name.clone()))?;
             let metric = |name: &str| {
                 check
                     .metrics

@@ -116,7 +116,9 @@ pub fn check_exercise_folders(root: &Path, kind: &str, course: &Course) -> Vec<F
             findings.push(Finding::new(
                 "stray",
                 format!("{kind}/{name}"),
-                "is not an exercise of harness/course/: delete it, or add the exercise's course file",
+                "is not an exercise of the course this harness was built with: delete it, or add \
+                 harness/course/NAME.toml (named for the exercise's id) and rebuild the harness \
+                 (`cargo run -p harness` rebuilds it; the course is compiled in)",
             ));
         }
     }

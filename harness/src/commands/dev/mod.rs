@@ -253,3 +253,36 @@ fn grading_checks(
     }
     Ok(vec![stubs, solutions])
 }
+
+/// `dev migrate`: reads `reference/manifest.json` (migrating an older format in memory, see
+/// [`crate::reference::Manifest::migrate`]) and writes it back in the current one.
+pub fn migrate() -> ExitCode {
+    let run = || -> anyhow::Result<()> {
+        let workspace = Workspace::locate();
+        let mut references = References::open(&workspace.reference())?;
+        let unrecorded: Vec<String> = Course::load()?
+            .exercises
+            .iter()
+            .filter(|e| e.scenes.iter().any(|s| !s.reference_names().is_empty()))
+            .filter(|e| !references.manifest().fingerprints.contains_key(&e.id))
+            .map(|e| e.id.clone())
+            .collect();
+        references.save()?;
+        println!(
+            "reference/{} written in format {}",
+            crate::reference::MANIFEST_FILE,
+            crate::reference::MANIFEST_VERSION
+        );
+        if !unrecorded.is_empty() {
+            println!(
+                "not migrated (their course files changed since bless, or were never blessed): {}; re-bless them",
+                unrecorded.join(", ")
+            );
+        }
+        Ok(())
+    };
+    match run() {
+        Ok(()) => ExitCode::from(super::PASSED),
+        Err(e) => super::harness_failure(&e, crate::render::Format::Text),
+    }
+}
