@@ -176,6 +176,27 @@ pub fn check(
     references: &References,
     options: &CheckOptions,
 ) -> anyhow::Result<GradeReport> {
+    check_keeping(workspace, exercise, submission, references, options).map(|(report, _)| report)
+}
+
+/// What a check rendered and compared with, kept for the student's page (`crate::page`).
+pub struct Outputs {
+    /// The scenes graded (the exercise's, then any hidden ones), in report order.
+    pub scenes: Vec<SceneSpec>,
+    /// What each scene produced.
+    pub images: Vec<SceneImage>,
+    /// Each scene's expected image (a 1x1 placeholder for particle scenes).
+    pub expected: Vec<RgbaImage>,
+}
+
+/// [`check`], also returning what the scenes rendered (`None` when nothing ran).
+pub fn check_keeping(
+    workspace: &Workspace,
+    exercise: &ExerciseSpec,
+    submission: &Submission,
+    references: &References,
+    options: &CheckOptions,
+) -> anyhow::Result<(GradeReport, Option<Outputs>)> {
     let started = Instant::now();
     // Fail fast, before a long build, when there is nothing to render on.
     let instance = headless::gpu::vulkan_instance();
@@ -219,6 +240,7 @@ pub fn check(
     };
 
     let mut adapter = None;
+    let mut kept = None;
     match (build, shaders_ok) {
         (Some(binary), true) => {
             let key = output_label(workspace, exercise, submission);
@@ -237,6 +259,11 @@ pub fn check(
                 &expected,
                 &out_dir,
             )?);
+            kept = Some(Outputs {
+                scenes,
+                images: rendered.images,
+                expected,
+            });
         }
         (_, shaders_ok) => {
             let reason = if !files_ok {
@@ -255,14 +282,15 @@ pub fn check(
         }
     }
     timings.total_ms = started.elapsed().as_millis() as u64;
-    Ok(GradeReport::new(
+    let report = GradeReport::new(
         &exercise.id,
         &exercise.title,
         submission.display.clone(),
         adapter,
         checks,
         timings,
-    ))
+    );
+    Ok((report, kept))
 }
 
 fn files_check(

@@ -19,6 +19,7 @@ pub mod interface;
 pub mod kata_state;
 pub mod markers;
 pub mod metric;
+pub mod page;
 pub mod particles;
 pub mod progress;
 pub mod reference;

@@ -58,6 +58,28 @@ impl RenderArgs {
     }
 }
 
+/// What to show besides the text report.
+#[derive(clap::Args, Clone)]
+struct ViewArgs {
+    /// Also write one HTML page per exercise under target/kata/page/ (the report with your
+    /// images beside the expected ones and the difference) and print its path.
+    #[arg(long)]
+    page: bool,
+    /// In a terminal that shows images (kitty, iTerm2, WezTerm, Ghostty), print thumbnails
+    /// of yours and the expected image under each failed scene.
+    #[arg(long)]
+    preview: bool,
+}
+
+impl ViewArgs {
+    fn view(&self) -> harness::page::View {
+        harness::page::View {
+            page: self.page,
+            preview: self.preview,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Grade an exercise (yours under exercises/, the solution, or any folder).
@@ -77,6 +99,8 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+        #[command(flatten)]
+        view: ViewArgs,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -210,6 +234,13 @@ enum Command {
         #[arg(long, default_value_t = 300)]
         interval_ms: u64,
         #[command(flatten)]
+        view: ViewArgs,
+        /// Serve the live page over HTTP (127.0.0.1:8717 unless given an address), for a
+        /// browser outside the container or Codespace; implies --page.
+        #[arg(long, value_name = "ADDR", num_args = 0..=1,
+              default_missing_value = harness::commands::serve::DEFAULT_ADDRESS)]
+        serve: Option<String>,
+        #[command(flatten)]
         render: RenderArgs,
     },
     /// Print the grader's SSIM between two images.
@@ -304,6 +335,7 @@ fn run() -> ExitCode {
             solution,
             submission,
             format,
+            view,
             render,
         } => {
             let exercises = if all {
@@ -319,7 +351,7 @@ fn run() -> ExitCode {
                 (false, Some(dir)) => Source::Folder(dir),
                 (false, None) => Source::Exercise,
             };
-            commands::check::run(&exercises, &source, format, &render.options())
+            commands::check::run(&exercises, &source, format, &render.options(), view.view())
         }
         Command::List => commands::list::run(),
         Command::Bless {
@@ -345,6 +377,8 @@ fn run() -> ExitCode {
             max_iterations,
             exercises_dir,
             interval_ms,
+            view,
+            serve,
             render,
         } => commands::watch::run(&commands::watch::WatchOptions {
             exercise,
@@ -353,6 +387,8 @@ fn run() -> ExitCode {
             once,
             interval: Duration::from_millis(interval_ms),
             check: render.options(),
+            view: view.view(),
+            serve,
         }),
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
         Command::Grade {

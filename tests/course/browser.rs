@@ -15,7 +15,7 @@ pub struct Page {
 }
 
 /// The browser binary: `KATA_CHROMIUM`, else the first of the usual names on PATH.
-fn chromium() -> String {
+pub fn chromium() -> String {
     if let Ok(path) = std::env::var("KATA_CHROMIUM") {
         return path;
     }

@@ -3,6 +3,7 @@
 use super::{harness_failure, NOT_PASSED, PASSED};
 use crate::course::Course;
 use crate::grade::{self, CheckOptions};
+use crate::page::{Shown, View};
 use crate::progress::Progress;
 use crate::reference::References;
 use crate::render::{self, style::Style, Format};
@@ -22,16 +23,33 @@ pub enum Source {
     Folder(PathBuf),
 }
 
-/// Runs `check` for the given exercises and prints the reports.
+/// Runs `check` for the given exercises and prints the reports (and, with `view`, writes the
+/// student's page or prints thumbnails: [`crate::page`]).
 pub fn run(
     exercises: &[String],
     source: &Source,
     format: Format,
     options: &CheckOptions,
+    view: View,
 ) -> ExitCode {
-    match check_all(exercises, source, options) {
-        Ok(reports) => {
-            print!("{}", render::reports(format, &reports, &Style::detect()));
+    match check_all(exercises, source, options, view) {
+        Ok((reports, shown)) => {
+            let style = Style::detect();
+            if format == Format::Text && shown.iter().any(|s| !s.previews.is_empty()) {
+                let texts: Vec<String> = reports
+                    .iter()
+                    .zip(&shown)
+                    .map(|(report, shown)| {
+                        let mut text = render::text::report(report, &style);
+                        shown.insert_previews(&mut text);
+                        text
+                    })
+                    .collect();
+                print!("{}", texts.join("\n"));
+            } else {
+                print!("{}", render::reports(format, &reports, &style));
+            }
+            crate::page::announce(&shown, format);
             if reports.iter().all(|r| r.passed) {
                 ExitCode::from(PASSED)
             } else {
@@ -42,15 +60,19 @@ pub fn run(
     }
 }
 
+type Checked = (Vec<crate::report::GradeReport>, Vec<Shown>);
+
 fn check_all(
     exercises: &[String],
     source: &Source,
     options: &CheckOptions,
-) -> anyhow::Result<Vec<crate::report::GradeReport>> {
+    view: View,
+) -> anyhow::Result<Checked> {
     let workspace = Workspace::locate();
     let course = Course::load()?;
     let references = References::open(&workspace.reference())?;
     let mut reports = Vec::new();
+    let mut shown = Vec::new();
     for id in exercises {
         let exercise = course.exercise(id)?;
         let dir = match source {
@@ -59,11 +81,27 @@ fn check_all(
             Source::Folder(dir) => dir.clone(),
         };
         let submission = Submission::at(&workspace, &dir);
-        let report = grade::check(&workspace, exercise, &submission, &references, options)?;
+        let (report, outputs) = if view.keeps_images() {
+            grade::check_keeping(&workspace, exercise, &submission, &references, options)?
+        } else {
+            let report = grade::check(&workspace, exercise, &submission, &references, options)?;
+            (report, None)
+        };
         if matches!(source, Source::Exercise) {
             Progress::record(&workspace.kata(), &report);
         }
+        let label = grade::output_label(&workspace, exercise, &submission);
+        shown.push(crate::page::show(
+            &workspace,
+            exercise,
+            &report,
+            outputs.as_ref(),
+            &references,
+            &label,
+            view,
+            None,
+        )?);
         reports.push(report);
     }
-    Ok(reports)
+    Ok((reports, shown))
 }

@@ -230,7 +230,7 @@ pub fn render(
 }
 
 /// The checks of `grade_scenes`, one group per scene (each scene check opens a group).
-fn group_by_scene(checks: Vec<CheckResult>) -> Vec<Vec<CheckResult>> {
+pub(crate) fn group_by_scene(checks: Vec<CheckResult>) -> Vec<Vec<CheckResult>> {
     let mut groups: Vec<Vec<CheckResult>> = Vec::new();
     for check in checks {
         if check.name.starts_with("scene:") || groups.is_empty() {

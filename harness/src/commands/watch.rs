@@ -35,6 +35,10 @@ pub struct WatchOptions {
     pub interval: Duration,
     /// How each grading renders and runs.
     pub check: CheckOptions,
+    /// Write the student's page after each grading, live (`--page`; [`crate::page`]).
+    pub view: crate::page::View,
+    /// Also serve the page over HTTP on this address (`--serve`; implies `--page`).
+    pub serve: Option<String>,
 }
 
 /// What a folder looks like: every file's path, size and modification time.
@@ -115,6 +119,26 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
         options.max_iterations
     };
     let mut rounds = 0usize;
+    let view = crate::page::View {
+        page: options.view.page || options.serve.is_some(),
+        ..options.view
+    };
+    let server = match &options.serve {
+        Some(address) => Some(super::serve::start(
+            crate::page::dir(&workspace),
+            address,
+            &crate::page::file_name(&current.id),
+        )?),
+        None => None,
+    };
+    if let Some(server) = &server {
+        if !server.address.ip().is_loopback() {
+            eprintln!(
+                "warning: serving on {}, which other machines may reach",
+                server.address
+            );
+        }
+    }
     loop {
         // One round: grade, and while the exercise passes, move on and grade the next.
         let exit = loop {
@@ -125,7 +149,12 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
                 // Clear the screen so each grading reads from the top, as rustlings does.
                 print!("\x1b[2J\x1b[H");
             }
-            let report = grade::check(
+            let label = grade::output_label(&workspace, current, &submission);
+            let page_file = crate::page::file_name(&label);
+            if view.page {
+                crate::page::live::grading(&workspace, &page_file);
+            }
+            let (report, outputs) = grade::check_keeping(
                 &workspace,
                 current,
                 &submission,
@@ -135,10 +164,32 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
             if dir == workspace.exercises().join(&current.id) {
                 Progress::record(&workspace.kata(), &report);
             }
-            print!(
-                "{}",
-                render::reports(Format::Text, std::slice::from_ref(&report), &style)
-            );
+            let live = crate::page::live::Live::next();
+            let shown = crate::page::show(
+                &workspace,
+                current,
+                &report,
+                outputs.as_ref().filter(|_| view.keeps_images()),
+                &references,
+                &label,
+                view,
+                Some(live.clone()),
+            )?;
+            if view.page {
+                crate::page::live::graded(&workspace, &page_file, &live);
+                if let Some(server) = &server {
+                    if let Ok(mut c) = server.current.lock() {
+                        c.clone_from(&page_file);
+                    }
+                }
+            }
+            let mut text = render::reports(Format::Text, std::slice::from_ref(&report), &style);
+            shown.insert_previews(&mut text);
+            print!("{text}");
+            crate::page::announce(std::slice::from_ref(&shown), Format::Text);
+            if let Some(server) = &server {
+                println!("served at {}{page_file}", server.url());
+            }
             if !report.passed {
                 state.passed.remove(&current.id);
                 break NOT_PASSED;

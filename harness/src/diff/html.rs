@@ -8,8 +8,7 @@
 //! browser test reads it back from the DOM.
 
 use super::source::LineKind;
-use super::{DiffReport, Picture, SceneDiff};
-use sha2::{Digest, Sha256};
+use super::{shell, DiffReport, Picture, SceneDiff};
 use std::fmt::Write;
 
 /// The marker text `#kata-check` holds when every image decoded.
@@ -35,21 +34,10 @@ pub fn escape(text: &str) -> String {
     out
 }
 
+/// The report's own style, after [`shell::BASE_STYLE`].
 const STYLE: &str = "
-body { font: 14px/1.45 system-ui, sans-serif; margin: 1.5em; color: #222; background: #fafafa; }
-h1 { font-size: 1.4em; } h2 { font-size: 1.15em; margin-top: 1.6em; }
-section { background: #fff; border: 1px solid #ddd; border-radius: 6px; padding: 0.8em 1.2em; margin: 1em 0; }
-.pass { color: #176f2c; } .fail { color: #b00020; } .skipped, .other { color: #7a5b00; }
-.pictures { display: flex; flex-wrap: wrap; gap: 1em; }
-figure { margin: 0; } figcaption { font-size: 0.9em; color: #555; max-width: 260px; }
 .pictures img { width: 200px; height: auto; }
-img { image-rendering: pixelated; border: 1px solid #ccc; background: repeating-conic-gradient(#eee 0 25%, #fff 0 50%) 0 0 / 16px 16px; max-width: 100%; }
-.absent { width: 256px; height: 96px; border: 1px dashed #bbb; display: flex; align-items: center; justify-content: center; color: #777; font-size: 0.9em; padding: 0.5em; box-sizing: border-box; }
-table { border-collapse: collapse; margin: 0.6em 0; } td, th { padding: 0.15em 0.8em 0.15em 0; text-align: left; vertical-align: top; }
-pre { background: #f6f8fa; padding: 0.6em; overflow-x: auto; font-size: 12.5px; }
 .diff span { display: block; white-space: pre; } .diff .sol { background: #ffebe9; } .diff .sub { background: #dafbe1; } .diff .hunk { color: #6639ba; }
-.message { white-space: pre-wrap; }
-#kata-check { color: #555; font-size: 0.9em; }
 ";
 
 /// The script: counts decoded images and scenes into `#kata-check` after load.
@@ -71,17 +59,8 @@ const SCRIPT: &str = "(function () {
 
 /// Renders the report.
 pub fn render(report: &DiffReport) -> anyhow::Result<String> {
-    let script_hash = super::base64::encode(&Sha256::digest(SCRIPT.as_bytes()));
-    let mut html = String::with_capacity(1 << 20);
-    let _ = write!(
-        html,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; \
-         style-src 'unsafe-inline'; script-src 'sha256-{script_hash}'\">\n\
-         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
-        escape(&report.title),
-        escape(&report.title)
-    );
+    let mut html = shell::head(&report.title, STYLE, SCRIPT, shell::Scripts::Inline, "");
+    let _ = writeln!(html, "<h1>{}</h1>", escape(&report.title));
     for line in &report.summary {
         let _ = writeln!(html, "<p>{}</p>", escape(line));
     }
@@ -154,11 +133,7 @@ pub fn render(report: &DiffReport) -> anyhow::Result<String> {
         }
         html.push_str("</section>\n");
     }
-    let _ = write!(
-        html,
-        "<p id=\"kata-check\">The page's self-check did not run (scripts are off).</p>\n\
-         <script>{SCRIPT}</script>\n</body>\n</html>\n"
-    );
+    html.push_str(&shell::tail(SCRIPT));
     Ok(html)
 }
 
@@ -238,13 +213,12 @@ fn scene_section(html: &mut String, scene: &SceneDiff) -> anyhow::Result<()> {
 fn figure(html: &mut String, scene: &str, picture: &Picture) -> anyhow::Result<()> {
     match &picture.image {
         Ok(image) => {
-            let png = crate::images::png_bytes(image)?;
             // Small targets are shown at least 256 px wide, pixels kept sharp by the CSS.
             let scale = (256 / image.width().max(1)).max(1);
             let _ = writeln!(
                 html,
-                "<figure><img src=\"data:image/png;base64,{}\" width=\"{}\" height=\"{}\" alt=\"{} {}\"><figcaption>{} ({}x{})</figcaption></figure>",
-                super::base64::encode(&png),
+                "<figure><img src=\"{}\" width=\"{}\" height=\"{}\" alt=\"{} {}\"><figcaption>{} ({}x{})</figcaption></figure>",
+                shell::png_data_uri(image)?,
                 image.width() * scale,
                 image.height() * scale,
                 escape(scene),

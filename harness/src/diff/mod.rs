@@ -7,6 +7,7 @@ pub mod base64;
 pub mod buffers;
 pub mod heatmap;
 pub mod html;
+pub mod shell;
 pub mod source;
 
 use image::RgbaImage;

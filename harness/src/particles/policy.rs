@@ -346,6 +346,10 @@ pub struct Comparison {
     pub causes: Vec<Cause>,
     /// The verdict.
     pub passed: bool,
+    /// Which particles are out of tolerance (non-finite ones included), in index order: what
+    /// the student's page marks (`crate::page`).
+    #[serde(skip)]
+    pub out_of_tolerance_indices: Vec<usize>,
 }
 
 /// Compares a GPU's particles after an interval with the reference.
@@ -373,6 +377,7 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
         exact: reference.variants.iter().map(|(v, _)| (*v, 0)).collect(),
         causes: Vec::new(),
         passed: false,
+        out_of_tolerance_indices: Vec::new(),
     };
     if actual.len() != expected.len() {
         c.causes.push(Cause::WrongCount {
@@ -394,6 +399,7 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
             let s = slot.get_or_insert(NonFinite { count: 0, first: i });
             s.count += 1;
             c.out_of_tolerance += 1;
+            c.out_of_tolerance_indices.push(i);
             c.first_bad.get_or_insert(Mismatch {
                 index: i,
                 expected: expected[i],
@@ -422,6 +428,7 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
         }
         if ratio > 1.0 {
             c.out_of_tolerance += 1;
+            c.out_of_tolerance_indices.push(i);
             c.first_bad.get_or_insert(worst);
         }
         if ratio > largest_ratio {

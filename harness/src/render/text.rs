@@ -62,7 +62,7 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
 }
 
 /// Everything under a check's heading, one line per line, without the indentation.
-fn check_body(check: &CheckResult, style: &Style) -> String {
+pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
     let mut body = String::new();
     let message = if check.verdict == Verdict::Skipped {
         style.dim(&check.message)
