@@ -204,7 +204,11 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
             .find(|m| m.0 == "triangle" && m.1 == kind)
             .unwrap_or_else(|| panic!("no {kind} image measured: {measured:?}"))
             .clone();
-        assert_eq!((w, h), (256, 256), "pixel-exact: 256x256 at scale 1");
+        assert_eq!(
+            (w, h),
+            (258, 258),
+            "pixel-exact: 256x256 at scale 1, in a 1 px border"
+        );
         assert_shown_at(&shot, (x, y, w, h), &image, kind);
     }
     assert!(measured
