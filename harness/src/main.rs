@@ -235,9 +235,9 @@ enum Command {
         interval_ms: u64,
         #[command(flatten)]
         view: ViewArgs,
-        /// Serve the live page over HTTP (127.0.0.1:8717 unless given an address), for a
-        /// browser outside the container or Codespace; implies --page.
-        #[arg(long, value_name = "ADDR", num_args = 0..=1,
+        /// Serve the live page over HTTP (127.0.0.1:8717, or --serve=ADDR), for a browser
+        /// outside the container or Codespace; implies --page.
+        #[arg(long, value_name = "ADDR", num_args = 0..=1, require_equals = true,
               default_missing_value = harness::commands::serve::DEFAULT_ADDRESS)]
         serve: Option<String>,
         #[command(flatten)]

@@ -290,8 +290,7 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
                 "watch",
                 "ex2",
                 "-q",
-                "--serve",
-                "127.0.0.1:0",
+                "--serve=127.0.0.1:0",
                 "--exercises-dir",
             ])
             .arg(&dir)

@@ -39,6 +39,7 @@ h1 .mark, h2 .mark { font-weight: bold; }
 #kata-live { position: sticky; top: 0; padding: 0.4em 0.8em; border-radius: 4px; background: #eef3ff; border: 1px solid #b8c8ee; }
 #kata-live.grading { background: #fff4d6; border-color: #e3c46a; }
 nav ul { padding-left: 1.2em; }
+summary { cursor: pointer; } summary h2 { display: inline; font-size: 1.05em; }
 ";
 
 /// The page's script.
@@ -362,13 +363,23 @@ pub fn render(page: &Page) -> anyhow::Result<String> {
             escape(&first.title)
         );
     }
-    html.push_str(
-        "</ul></nav>\n<section class=\"gates\" id=\"gates\">\n<h2>Before the scenes</h2>\n",
+    html.push_str("</ul></nav>\n");
+    // Checks before the scenes (files, WGSL, build): folded away when all passed, so the
+    // images come first; open when one did not.
+    let gates: Vec<&CheckResult> = gates.iter().flatten().collect();
+    let all_passed = gates.iter().all(|c| c.passed);
+    let _ = writeln!(
+        html,
+        "<section class=\"gates\" id=\"gates\">\n<details{}>\n<summary><h2>{} {} check(s) before the scenes: {}</h2></summary>",
+        if all_passed { "" } else { " open" },
+        if all_passed { "✓" } else { "✗" },
+        gates.len(),
+        if all_passed { "all passed (click to show)" } else { "not all passed" },
     );
-    for check in gates.iter().flatten() {
+    for check in gates {
         write_check(&mut html, check);
     }
-    html.push_str("</section>\n");
+    html.push_str("</details>\n</section>\n");
     if page.animated && !page.scenes.is_empty() {
         strip(&mut html, report, &page.scenes)?;
     }

@@ -134,7 +134,18 @@ pub fn build(
                 .zip(&o.images)
                 .zip(&o.expected)
                 .map(|((scene, image), expected)| {
-                    scene_pictures(exercise, scene, image, expected, references)
+                    let particles_passed = report
+                        .checks
+                        .iter()
+                        .any(|c| c.name == format!("particles:{}", scene.name) && c.passed);
+                    scene_pictures(
+                        exercise,
+                        scene,
+                        image,
+                        expected,
+                        references,
+                        particles_passed,
+                    )
                 })
                 .collect()
         })
@@ -184,6 +195,7 @@ fn scene_pictures(
     image: &SceneImage,
     expected: &RgbaImage,
     references: &References,
+    particles_passed: bool,
 ) -> ScenePictures {
     let scene_check = format!("scene:{}", scene.name);
     let mut rows = Vec::new();
@@ -219,7 +231,7 @@ fn scene_pictures(
                 output.image.clone(),
             )];
             let mut note = None;
-            match particles::view(scene, &output.outputs) {
+            match particles::view(scene, &output.outputs, particles_passed) {
                 Ok(view) => {
                     shots.push(Shot::new(
                         "expected",

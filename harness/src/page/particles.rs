@@ -4,8 +4,9 @@
 //! the same policy), so the page marks exactly the particles the report counts.
 
 use crate::course::{SceneSpec, SimulationMode};
-use crate::particles::policy::{check_run, Reference};
+use crate::particles::policy::{check_run, Policy, Reference};
 use crate::particles::stepper::Simulation;
+use crate::particles::Variant;
 use headless::Particle;
 use image::{Rgba, RgbaImage};
 use std::collections::BTreeMap;
@@ -61,10 +62,13 @@ fn ring(image: &mut RgbaImage, (x, y): (u32, u32), colour: [u8; 4]) {
 }
 
 /// The pictures of a particle scene from its checkpoints (`stepN` outputs), or why there are
-/// none.
+/// none. When the report's particle check `passed`, nothing is out of tolerance and only the
+/// last interval's reference is computed (the unfused variant: what lavapipe gives); otherwise
+/// the grader's comparison runs again to find the first failing checkpoint and its particles.
 pub fn view(
     scene: &SceneSpec,
     outputs: &BTreeMap<String, Vec<u8>>,
+    passed: bool,
 ) -> Result<ParticleView, String> {
     let sim = scene
         .simulation
@@ -86,41 +90,66 @@ pub fn view(
         }
         states.push((step, bytemuck::pod_collect_to_vec(bytes)));
     }
-    let borrowed: Vec<(u32, &[Particle])> =
-        states.iter().map(|(s, p)| (*s, p.as_slice())).collect();
-    let policy = crate::simulation::policy(sim);
-    let verdict = check_run(&simulation, sim.dt, &initial, &borrowed, &policy);
-    let comparison = verdict
-        .first_failure()
-        .or(verdict.comparisons.last())
-        .ok_or_else(|| "no checkpoint to compare".to_string())?;
-    let start: &[Particle] = match sim.mode {
-        SimulationMode::EndOfRun => &initial,
-        SimulationMode::Lockstep => states
+    let state_at = |step: u32| -> &[Particle] {
+        if step == 0 {
+            return &initial;
+        }
+        states
             .iter()
-            .find(|(s, _)| *s == comparison.from_step)
+            .find(|(s, _)| *s == step)
             .map(|(_, p)| p.as_slice())
-            .unwrap_or(&initial),
+            .unwrap_or(&[])
     };
-    let reference = Reference::compute(
-        &simulation,
-        start,
-        sim.dt,
-        comparison.from_step,
-        comparison.to_step - comparison.from_step,
-        &policy,
-    );
-    let actual = states
-        .iter()
-        .find(|(s, _)| *s == comparison.to_step)
-        .map(|(_, p)| p.as_slice())
-        .unwrap_or(&[]);
+    let last = states.last().map(|(s, _)| *s).unwrap_or(0);
+    // The checkpoint shown, the reference there, and the particles out of tolerance.
+    let (to, expected, out_of_tolerance, disagree) = if passed {
+        let from = match sim.mode {
+            SimulationMode::EndOfRun => 0,
+            SimulationMode::Lockstep => states.iter().rev().nth(1).map(|(s, _)| *s).unwrap_or(0),
+        };
+        let mut expected = state_at(from).to_vec();
+        simulation.run_variant(Variant::Unfused, &mut expected, sim.dt, last - from);
+        (last, expected, Vec::new(), 0)
+    } else {
+        let borrowed: Vec<(u32, &[Particle])> =
+            states.iter().map(|(s, p)| (*s, p.as_slice())).collect();
+        let policy = crate::simulation::policy(sim);
+        let verdict = check_run(&simulation, sim.dt, &initial, &borrowed, &policy);
+        let comparison = verdict
+            .first_failure()
+            .or(verdict.comparisons.last())
+            .ok_or_else(|| "no checkpoint to compare".to_string())?;
+        let start = match sim.mode {
+            SimulationMode::EndOfRun => &initial[..],
+            SimulationMode::Lockstep => state_at(comparison.from_step),
+        };
+        let only_unfused = Policy {
+            variants: &[Variant::Unfused],
+            ..Policy::end_of_run()
+        };
+        let reference = Reference::compute(
+            &simulation,
+            start,
+            sim.dt,
+            comparison.from_step,
+            comparison.to_step - comparison.from_step,
+            &only_unfused,
+        );
+        (
+            comparison.to_step,
+            reference.expected().to_vec(),
+            comparison.out_of_tolerance_indices.clone(),
+            comparison.out_of_tolerance,
+        )
+    };
+    let actual = state_at(to);
+    let count = expected.len();
     let (w, h) = (scene.width, scene.height);
     let black = Rgba([0, 0, 0, 255]);
-    let mut expected = RgbaImage::from_pixel(w, h, black);
-    for p in reference.expected() {
+    let mut expected_image = RgbaImage::from_pixel(w, h, black);
+    for p in &expected {
         if let Some((x, y)) = pixel(p, w, h) {
-            expected.put_pixel(x, y, Rgba([255, 255, 255, 255]));
+            expected_image.put_pixel(x, y, Rgba([255, 255, 255, 255]));
         }
     }
     let mut marked = RgbaImage::from_pixel(w, h, black);
@@ -129,19 +158,19 @@ pub fn view(
             marked.put_pixel(x, y, Rgba([110, 110, 110, 255]));
         }
     }
-    for &i in comparison.out_of_tolerance_indices.iter().take(MARKED) {
+    for &i in out_of_tolerance.iter().take(MARKED) {
         if let Some(at) = actual.get(i).and_then(|p| pixel(p, w, h)) {
             ring(&mut marked, at, [255, 40, 60, 255]);
         }
-        if let Some((x, y)) = reference.expected().get(i).and_then(|p| pixel(p, w, h)) {
+        if let Some((x, y)) = expected.get(i).and_then(|p| pixel(p, w, h)) {
             marked.put_pixel(x, y, Rgba([60, 230, 90, 255]));
         }
     }
     Ok(ParticleView {
-        expected,
+        expected: expected_image,
         marked,
-        step: comparison.to_step,
-        disagree: comparison.out_of_tolerance,
-        count: comparison.expected_count,
+        step: to,
+        disagree,
+        count,
     })
 }
