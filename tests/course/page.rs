@@ -176,8 +176,14 @@ fn assert_shown_at(shot: &RgbaImage, rect: (u32, u32, u32, u32), image: &RgbaIma
 #[test]
 fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
     let (dir, _) = materialise("ex2", "channels_swapped");
-    let (run, report, path, html) = check_page(&["ex2", "--submission", dir.to_str().unwrap()]);
+    // --preview too: stdout is not a terminal here, so it must add nothing to the JSON.
+    let (run, report, path, html) =
+        check_page(&["ex2", "--submission", dir.to_str().unwrap(), "--preview"]);
     assert_eq!(run.code(), 1, "{}", run.explain());
+    assert!(
+        !run.stdout().contains('\u{1b}'),
+        "no escape sequence off a terminal"
+    );
     assert_same_report(&report, &html);
     let scene = report
         .checks
@@ -381,4 +387,31 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
     assert!(dom.contains("grading…"), "{dom}");
     drop(child);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn preview_shows_thumbnails_under_the_failed_scene_in_a_kitty_terminal_only() {
+    let (dir, _) = materialise("ex2", "channels_swapped");
+    // `script` gives the harness a terminal; TERM says which kind.
+    let command = format!(
+        "{} check ex2 --submission {} --preview -q",
+        env!("CARGO_BIN_EXE_harness"),
+        dir.display()
+    );
+    let output = Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .env("TERM", "xterm-kitty")
+        .env("NO_COLOR", "1")
+        .env_remove("KATA_ADAPTER")
+        .output()
+        .expect("script(1) runs (util-linux)");
+    let text = String::from_utf8_lossy(&output.stdout);
+    let scene = text.find("scene triangle (256x256) [0/10]").expect(&text);
+    let image = text.find("\u{1b}_Gf=100,a=T").expect("a kitty image");
+    let score = text.find("Score 0/10").unwrap();
+    assert!(
+        scene < image && image < score,
+        "under the failed scene: {text}"
+    );
+    assert!(text.contains("yours | expected"));
 }

@@ -1,4 +1,4 @@
-//! `watch --serve [ADDR]`: the student's page over HTTP, for a browser that cannot open the
+//! `watch --serve[=ADDR]`: the student's page over HTTP, for a browser that cannot open the
 //! grader's files (a dev container, GitHub Codespaces, a remote machine with a forwarded port).
 //!
 //! It serves the folder of pages (`target/kata/page/`) and nothing else: `/` redirects to the

@@ -75,9 +75,23 @@ pub fn tail(script: &str) -> String {
     )
 }
 
-/// An image as a `data:image/png;base64,…` URI.
+/// An image as a `data:image/png;base64,…` URI. Encoded fast, not small: a page is read once,
+/// and the best compression (what `images::png_bytes` uses for the references, whose bytes are
+/// hashed) spent most of a page's time on noisy particle images in a debug build.
 pub fn png_data_uri(image: &RgbaImage) -> anyhow::Result<String> {
-    let png = crate::images::png_bytes(image)?;
+    use image::ImageEncoder;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut png,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::Sub,
+    )
+    .write_image(
+        image.as_raw(),
+        image.width(),
+        image.height(),
+        image::ExtendedColorType::Rgba8,
+    )?;
     Ok(format!(
         "data:image/png;base64,{}",
         super::base64::encode(&png)
