@@ -134,6 +134,80 @@ fn measure(sizes: &[usize], work: usize, repetitions: usize) -> Vec<BenchFigure>
     out
 }
 
+/// The conditions figures were measured under: the build profile, the load average
+/// (`/proc/loadavg`, where there is one) and the cores this process may use.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Context {
+    /// `"debug"` or `"release"` (whether debug assertions are compiled in).
+    pub profile: &'static str,
+    /// The 1, 5 and 15 minute load averages.
+    pub load: Option<[f64; 3]>,
+    /// `std::thread::available_parallelism`.
+    pub cores: usize,
+}
+
+impl Context {
+    /// The conditions now.
+    pub fn now() -> Context {
+        let load = std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|text| {
+                let mut fields = text.split_whitespace().map(|f| f.parse::<f64>().ok());
+                Some([fields.next()??, fields.next()??, fields.next()??])
+            });
+        Context {
+            profile: if cfg!(debug_assertions) {
+                "debug"
+            } else {
+                "release"
+            },
+            load,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
+
+    /// `build release, load average 1.20 0.90 0.70 (1, 5, 15 min), 2 cores`.
+    pub fn line(&self) -> String {
+        let load = self.load.map_or("unknown".to_string(), |[a, b, c]| {
+            format!("{a:.2} {b:.2} {c:.2} (1, 5, 15 min)")
+        });
+        let warning = if self.profile == "debug" {
+            " (debug figures are not the product's: use --release)"
+        } else {
+            ""
+        };
+        format!(
+            "build {}{warning}, load average {load}, {} cores",
+            self.profile, self.cores
+        )
+    }
+
+    /// The same as figures: `PREFIX/release-build` (1 or 0), `PREFIX/load-average/1min`,
+    /// `.../5min`, `.../15min`, `PREFIX/cores`.
+    pub fn figures(&self, prefix: &str) -> Vec<BenchFigure> {
+        let mut out = vec![figure(
+            format!("{prefix}/release-build"),
+            if self.profile == "release" { 1.0 } else { 0.0 },
+            "bool",
+        )];
+        if let Some(load) = self.load {
+            for (value, span) in load.into_iter().zip(["1min", "5min", "15min"]) {
+                out.push(figure(
+                    format!("{prefix}/load-average/{span}"),
+                    value,
+                    "load",
+                ));
+            }
+        }
+        out.push(figure(
+            format!("{prefix}/cores"),
+            self.cores as f64,
+            "cores",
+        ));
+        out
+    }
+}
+
 /// How `harness bench` prints its figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum BenchFormat {
@@ -173,7 +247,14 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
             eprintln!("bench: {what}…");
         }
     };
-    let mut figures = ssim::figures(&ssim::SIZES, 5, &progress);
+    // What a reader needs to judge the figures: the build and how busy the machine was.
+    let context = Context::now();
+    if !options.json {
+        println!("# {}", context.line());
+    }
+    progress(&context.line());
+    let mut figures = context.figures("context");
+    figures.extend(ssim::figures(&ssim::SIZES, 5, &progress));
     let sizes = [10_000, 1_000_003];
     progress("CPU particle reference");
     figures.extend(particles(&sizes));
@@ -195,6 +276,7 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
             }
         }
     }
+    figures.extend(Context::now().figures("context/at-end"));
     print(&figures, options.json);
     match failure {
         Some(e) => super::harness_failure(&e, crate::render::Format::Text),
@@ -324,7 +406,10 @@ mod tests {
         for n in [32, 64] {
             for what in [
                 "canonical",
+                "canonical-1-thread",
                 "graded",
+                "floor",
+                "floor-1-thread",
                 "image-compare",
                 "image-compare-hybrid",
             ] {
@@ -336,6 +421,18 @@ mod tests {
                 assert_eq!(f.unit, "ns/px");
             }
         }
+    }
+
+    #[test]
+    fn context_names_the_build_and_the_load() {
+        let context = Context::now();
+        assert!(context.line().starts_with("build "), "{}", context.line());
+        assert!(context.line().contains("load average"));
+        let figures = context.figures("context");
+        assert_eq!(figures[0].name, "context/release-build");
+        assert!(figures
+            .iter()
+            .any(|f| f.name == "context/cores" && f.value >= 1.0));
     }
 
     #[test]

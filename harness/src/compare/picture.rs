@@ -3,8 +3,8 @@
 
 use super::diagnose::{Mask, PERMUTATIONS};
 use super::{fraction_not, rgb};
-use crate::metric::region::region_ssim;
-use crate::metric::ssim::{ssim_rgb, ColourSsim, SsimError};
+use crate::metric::region::{grown_union, region_and_whole_ssim, region_ssim};
+use crate::metric::ssim::{ColourSsim, SsimError};
 use crate::report::CheckResult;
 use image::RgbaImage;
 
@@ -32,6 +32,21 @@ const REGION_GROWTH: u32 = 5;
 /// The graded score: canonical SSIM per channel over the region drawn in either image (see
 /// [`crate::metric::region`]), against the background the reference shows at its corner.
 pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsim, SsimError> {
+    let region = graded_region(actual, expected)?;
+    region_ssim(actual, expected, &region)
+}
+
+/// [`graded_ssim`] and the whole-image SSIM, `(graded, whole)`, from one SSIM map per channel.
+pub fn graded_and_whole_ssim(
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    let region = graded_region(actual, expected)?;
+    region_and_whole_ssim(actual, expected, &region)
+}
+
+/// The region [`graded_ssim`] averages over, or why the images cannot be compared.
+fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, SsimError> {
     if actual.dimensions() != expected.dimensions() {
         return Err(SsimError::SizeMismatch {
             a: actual.dimensions(),
@@ -46,9 +61,17 @@ pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsi
     }
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
-    let region = Mask::drawn(actual, background)
-        .union_grown(&Mask::drawn(expected, background), REGION_GROWTH);
-    region_ssim(actual, expected, &region)
+    let (drawn, wanted) = (
+        Mask::drawn(actual, background),
+        Mask::drawn(expected, background),
+    );
+    Ok(grown_union(
+        drawn.bits(),
+        wanted.bits(),
+        width,
+        height,
+        REGION_GROWTH as usize,
+    ))
 }
 
 /// Grades one scene by SSIM and explains a failure.
@@ -58,13 +81,10 @@ pub fn grade(
     expected: &RgbaImage,
     ctx: &PictureContext<'_>,
 ) -> CheckResult {
-    let score = match graded_ssim(actual, expected) {
-        Ok(s) => s,
+    let (score, whole) = match graded_and_whole_ssim(actual, expected) {
+        Ok((s, whole)) => (s, whole.score()),
         Err(e) => return check.fail(format!("The image could not be compared: {e}.")),
     };
-    let whole = ssim_rgb(actual, expected)
-        .map(|s| s.score())
-        .unwrap_or(f64::NAN);
     let mut check = with_metrics(check, &score, ctx.min_ssim).metric("ssim_whole_image", whole);
     // Exercise 7 also grades the anti-aliasing band's width (compare/sdf.rs).
     let bands = super::sdf::measure(ctx.exercise, ctx.variant, actual, expected);

@@ -5,7 +5,7 @@
 //! grey in both. Averaging the SSIM map only where either image differs from the background
 //! (grown by the window's radius, so edges count) makes the score about the shape.
 
-use super::ssim::{ssim_rgb_region, ColourSsim, SsimError};
+use super::ssim::{ssim_rgb_region, ssim_rgb_region_and_whole, ColourSsim, SsimError};
 use image::RgbaImage;
 
 /// Mean SSIM per channel over the pixels where `region` is true (`region` has one entry per
@@ -14,9 +14,116 @@ pub fn region_ssim(a: &RgbaImage, b: &RgbaImage, region: &[bool]) -> Result<Colo
     ssim_rgb_region(a, b, region)
 }
 
+/// [`region_ssim`] and the whole-image SSIM, `(region, whole)`, from one SSIM map per channel
+/// (what grading reports: the score and `ssim_whole_image`).
+pub fn region_and_whole_ssim(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    region: &[bool],
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    ssim_rgb_region_and_whole(a, b, region)
+}
+
+/// The pixels set in `a` or `b` (one entry per pixel of a `width` x `height` image, row-major),
+/// grown by `radius` in every direction (a square window): what
+/// `compare::diagnose::Mask::union_grown` gives, computed row by row with contiguous ORs, so
+/// it costs a small fraction of the SSIM it selects for (column-wise passes do not).
+pub fn grown_union(
+    a: &[bool],
+    b: &[bool],
+    width: usize,
+    height: usize,
+    radius: usize,
+) -> Vec<bool> {
+    assert!(
+        a.len() == width * height && b.len() == width * height,
+        "masks of one size"
+    );
+    // Rows first: each pixel ORs the pixels within `radius` left and right of it.
+    let mut rows = vec![false; width * height];
+    for ((dst, ra), rb) in rows
+        .chunks_exact_mut(width.max(1))
+        .zip(a.chunks_exact(width.max(1)))
+        .zip(b.chunks_exact(width.max(1)))
+    {
+        for off in 0..=radius.min(width.saturating_sub(1)) {
+            // Sources `off` to the right, then `off` to the left.
+            let n = width - off;
+            for (t, (p, q)) in dst[..n].iter_mut().zip(ra[off..].iter().zip(&rb[off..])) {
+                *t |= *p | *q;
+            }
+            for (t, (p, q)) in dst[off..].iter_mut().zip(ra[..n].iter().zip(&rb[..n])) {
+                *t |= *p | *q;
+            }
+        }
+    }
+    // Then columns: each row ORs the rows within `radius` above and below it.
+    let mut out = vec![false; width * height];
+    for (y, dst) in out.chunks_exact_mut(width.max(1)).enumerate() {
+        for src in rows[y.saturating_sub(radius) * width..]
+            .chunks_exact(width)
+            .take((y + radius).min(height - 1) + 1 - y.saturating_sub(radius))
+        {
+            for (t, s) in dst.iter_mut().zip(src) {
+                *t |= *s;
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grown_union_is_the_masks_union_grown() {
+        use crate::compare::diagnose::Mask;
+        let mut state = 0x2545_f491_u32;
+        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48)] {
+            for density in [1u32, 20, 200] {
+                let mut random = || {
+                    RgbaImage::from_fn(w, h, |_, _| {
+                        state ^= state << 13;
+                        state ^= state >> 17;
+                        state ^= state << 5;
+                        let v = if state % 1000 < density { 200 } else { 0 };
+                        image::Rgba([v, 0, 0, 255])
+                    })
+                };
+                let (a, b) = (random(), random());
+                let (ma, mb) = (Mask::drawn(&a, [0; 3]), Mask::drawn(&b, [0; 3]));
+                for radius in [0u32, 1, 5, 30] {
+                    assert_eq!(
+                        grown_union(
+                            ma.bits(),
+                            mb.bits(),
+                            w as usize,
+                            h as usize,
+                            radius as usize
+                        ),
+                        ma.union_grown(&mb, radius),
+                        "{w}x{h}, density {density}, radius {radius}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn region_and_whole_are_the_two_separate_figures() {
+        let a = RgbaImage::from_fn(40, 33, |x, y| {
+            image::Rgba([(x * 6) as u8, (y * 7) as u8, 90, 255])
+        });
+        let b = RgbaImage::from_fn(40, 33, |x, y| {
+            image::Rgba([(x * 6) as u8, (y * 7 + x % 5) as u8, 91, 255])
+        });
+        let region: Vec<bool> = (0..40 * 33).map(|i| i % 40 < 19).collect();
+        let (inside, whole) = region_and_whole_ssim(&a, &b, &region).unwrap();
+        assert_eq!(inside, region_ssim(&a, &b, &region).unwrap());
+        assert_eq!(whole, super::super::ssim::ssim_rgb(&a, &b).unwrap());
+        assert_ne!(inside, whole);
+    }
 
     #[test]
     fn the_background_does_not_vote() {

@@ -14,6 +14,17 @@
 //! filtering is f32 over contiguous rows (so it auto-vectorises) with no allocation per pixel;
 //! only the sums for the mean are f64.
 //!
+//! Threads: the map is cut into bands of consecutive rows, one per core (`std::thread::scope`;
+//! small images stay on one thread), each band re-reading the 10 image rows its window needs
+//! beyond its own. Every map value is computed by the same operations whatever band it falls
+//! in, and rows' sums are added in row order afterwards, so the result does not depend on the
+//! number of threads by a single bit. The scratch (ring and row buffers) is kept per calling
+//! thread between calls, so grading many images allocates it once.
+//!
+//! One pass serves grading: each map row's sum over the whole row and over the drawn region
+//! are taken as the row comes out ([`ssim_rgb_region_and_whole`]), so the graded score and
+//! the whole-image figure cost one SSIM map per channel, not two.
+//!
 //! Numerics:
 //! * Cancellation: a variance computed as E[x^2] - E[x]^2 in f32 loses bits when the values
 //!   are large relative to their spread, and in flat regions that error is the same in every
@@ -137,32 +148,30 @@ impl ColourSsim {
 pub fn ssim_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<f64, SsimError> {
     check_plane(a, b, width, height)?;
     let shift = shift_for(fast_sum(a) + fast_sum(b), a.len());
-    let mut total = 0.0f64;
-    filter_rows(
-        &mut Workspace::default(),
-        width,
-        height,
-        shift,
-        plane_rows(a, b, width),
-        |row| total += fast_sum(row),
-    );
-    Ok(mean_of(total, width, height))
+    let (ow, oh) = (width - 2 * RADIUS, height - 2 * RADIUS);
+    let load = plane_rows(a, b, width);
+    let mut rows = vec![0.0f64; oh];
+    run_bands(&mut rows, 1, threads_for(ow, oh), |work, first, band| {
+        filter_band(work, width, first, band.len(), shift, &load, |r, row| {
+            band[r - first] = fast_sum(row);
+        });
+    });
+    Ok(mean_of(in_order(&rows), width, height))
 }
 
 /// Per-pixel SSIM map over the valid interior ((w-10) x (h-10)), for difference heatmaps.
 pub fn ssim_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<SsimMap, SsimError> {
     check_plane(a, b, width, height)?;
     let (ow, oh) = (width - 2 * RADIUS, height - 2 * RADIUS);
-    let mut values = Vec::with_capacity(ow * oh);
+    let mut values = vec![0.0f32; ow * oh];
     let shift = shift_for(fast_sum(a) + fast_sum(b), a.len());
-    filter_rows(
-        &mut Workspace::default(),
-        width,
-        height,
-        shift,
-        plane_rows(a, b, width),
-        |row| values.extend_from_slice(row),
-    );
+    let load = plane_rows(a, b, width);
+    run_bands(&mut values, ow, threads_for(ow, oh), |work, first, band| {
+        let count = band.len() / ow;
+        filter_band(work, width, first, count, shift, &load, |r, row| {
+            band[(r - first) * ow..][..ow].copy_from_slice(row);
+        });
+    });
     Ok(SsimMap {
         width: ow,
         height: oh,
@@ -172,7 +181,7 @@ pub fn ssim_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<Ssi
 
 /// Colour SSIM of two RGBA8 images: SSIM of R, G and B planes separately (alpha ignored).
 pub fn ssim_rgb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<ColourSsim, SsimError> {
-    rgb_over(a, b, None)
+    rgb_over(a, b, None).map(|(whole, _)| whole)
 }
 
 /// [`ssim_rgb`] averaged only over the map pixels whose image pixel is true in `region` (one
@@ -183,14 +192,53 @@ pub fn ssim_rgb_region(
     b: &image::RgbaImage,
     region: &[bool],
 ) -> Result<ColourSsim, SsimError> {
-    rgb_over(a, b, Some(region))
+    rgb_over(a, b, Some(region)).map(|(_, inside)| inside)
 }
 
+/// [`ssim_rgb_region`] and [`ssim_rgb`] from one pass: `(over the region, whole image)`. Both
+/// averages come from the same SSIM map, computed once per channel.
+pub fn ssim_rgb_region_and_whole(
+    a: &image::RgbaImage,
+    b: &image::RgbaImage,
+    region: &[bool],
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    rgb_over(a, b, Some(region)).map(|(whole, inside)| (inside, whole))
+}
+
+/// Runs `f` with every SSIM computed on this thread split into `threads` row bands (at least
+/// one, at most one per map row), each on its own thread, whatever the machine has and however
+/// small the image: `harness bench` uses it for its one-core figures, tests to check that the
+/// bands change no bit.
+pub fn with_threads<R>(threads: usize, f: impl FnOnce() -> R) -> R {
+    let before = THREADS.with(|t| t.replace(Some(threads.max(1))));
+    let out = f();
+    THREADS.with(|t| t.set(before));
+    out
+}
+
+/// How many threads an SSIM of a `width` x `height` image uses on this thread: the cores
+/// available (at most 8) or [`with_threads`]'s number, fewer for small images.
+pub fn threads(width: usize, height: usize) -> usize {
+    if width < WIN || height < WIN {
+        return 1;
+    }
+    threads_for(width - 2 * RADIUS, height - 2 * RADIUS)
+}
+
+/// The SSIM map's sums over one output row, per channel: all of it, and over the region.
+#[derive(Debug, Clone, Copy, Default)]
+struct RowSums {
+    total: [f64; 3],
+    inside: [f64; 3],
+}
+
+/// The whole-image and the region means per channel (the region's is the whole one where
+/// the region is missing or holds no interior pixel).
 fn rgb_over(
     a: &image::RgbaImage,
     b: &image::RgbaImage,
     region: Option<&[bool]>,
-) -> Result<ColourSsim, SsimError> {
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
     if a.dimensions() != b.dimensions() {
         return Err(SsimError::SizeMismatch {
             a: a.dimensions(),
@@ -201,47 +249,80 @@ fn rgb_over(
     if width < WIN || height < WIN {
         return Err(SsimError::TooSmall { width, height });
     }
+    let (ow, oh) = (width - 2 * RADIUS, height - 2 * RADIUS);
     // Rows are converted from the interleaved RGBA buffer as they are needed, so no plane
-    // copies are made; one workspace serves all three channels.
-    let mut work = Workspace::default();
+    // copies are made; one workspace per band serves all three channels.
     let (raw_a, raw_b) = (a.as_raw(), b.as_raw());
     // Integer channel sums are exact, and cheap, for the cancellation shift.
     let (sums_a, sums_b) = (channel_sums(raw_a), channel_sums(raw_b));
-    let mut channel = |c: usize| {
-        let shift = shift_for((sums_a[c] + sums_b[c]) as f64, width * height);
-        let (mut total, mut inside, mut count, mut row_index) = (0.0f64, 0.0f64, 0usize, 0);
-        let load = |y: usize, pa: &mut [f32], pb: &mut [f32]| {
-            let row = 4 * width * y..4 * width * (y + 1);
-            unpack_channel(c, &raw_a[row.clone()], pa);
-            unpack_channel(c, &raw_b[row], pb);
-        };
-        filter_rows(&mut work, width, height, shift, load, |row| {
-            total += fast_sum(row);
-            if let Some(region) = region {
-                // Map row r is centred on image row r + RADIUS, column x on x + RADIUS.
-                let start = (row_index + RADIUS) * width + RADIUS;
-                if let Some(mask) = region.get(start..start + row.len()) {
-                    for (&v, &m) in row.iter().zip(mask) {
-                        if m {
-                            inside += f64::from(v);
-                            count += 1;
-                        }
-                    }
+    let shifts: [f32; 3] =
+        std::array::from_fn(|c| shift_for((sums_a[c] + sums_b[c]) as f64, width * height));
+    // Map row r is centred on image row r + RADIUS, column x on x + RADIUS.
+    let mask = |r: usize| {
+        let start = (r + RADIUS) * width + RADIUS;
+        region.and_then(|m| m.get(start..start + ow))
+    };
+    let mut rows = vec![RowSums::default(); oh];
+    run_bands(&mut rows, 1, threads_for(ow, oh), |work, first, band| {
+        for (c, &shift) in shifts.iter().enumerate() {
+            let load = |y: usize, pa: &mut [f32], pb: &mut [f32]| {
+                let row = 4 * width * y..4 * width * (y + 1);
+                unpack_channel(c, &raw_a[row.clone()], pa);
+                unpack_channel(c, &raw_b[row], pb);
+            };
+            filter_band(work, width, first, band.len(), shift, &load, |r, row| {
+                let sums = &mut band[r - first];
+                sums.total[c] = fast_sum(row);
+                if let Some(mask) = mask(r) {
+                    sums.inside[c] = masked_sum(row, mask);
                 }
-            }
-            row_index += 1;
-        });
-        if count > 0 {
-            inside / count as f64
+            });
+        }
+    });
+    let count: usize = (0..oh)
+        .filter_map(mask)
+        .map(|m| m.iter().filter(|&&inside| inside).count())
+        .sum();
+    let channel = |c: usize, inside: bool| {
+        let whole = mean_of(in_order(rows.iter().map(|s| s.total[c])), width, height);
+        if inside && count > 0 {
+            in_order(rows.iter().map(|s| s.inside[c])) / count as f64
         } else {
-            mean_of(total, width, height)
+            whole
         }
     };
-    Ok(ColourSsim {
-        red: channel(0),
-        green: channel(1),
-        blue: channel(2),
-    })
+    let colour = |inside: bool| ColourSsim {
+        red: channel(0, inside),
+        green: channel(1, inside),
+        blue: channel(2, inside),
+    };
+    Ok((colour(false), colour(true)))
+}
+
+/// The sum of per-row sums, top to bottom: the same order whatever the bands were, so the
+/// result does not depend on the number of threads.
+fn in_order(rows: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) -> f64 {
+    rows.into_iter().fold(0.0, |total, s| total + *s.borrow())
+}
+
+/// The sum of the values whose mask entry is true, in f64, eight lanes at a time without a
+/// branch (a masked-out value adds 0.0).
+fn masked_sum(row: &[f32], mask: &[bool]) -> f64 {
+    let mask = &mask[..row.len()];
+    let mut acc = [0.0f64; 8];
+    let (values, masks) = (row.chunks_exact(8), mask.chunks_exact(8));
+    let tail: f64 = values
+        .remainder()
+        .iter()
+        .zip(masks.remainder())
+        .map(|(&v, &m)| if m { f64::from(v) } else { 0.0 })
+        .sum();
+    for (v, m) in values.zip(masks) {
+        for ((s, &v), &m) in acc.iter_mut().zip(v).zip(m) {
+            *s += if m { f64::from(v) } else { 0.0 };
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
@@ -297,7 +378,7 @@ fn plane_rows<'p>(
     a: &'p [f32],
     b: &'p [f32],
     width: usize,
-) -> impl FnMut(usize, &mut [f32], &mut [f32]) + 'p {
+) -> impl Fn(usize, &mut [f32], &mut [f32]) + Sync + 'p {
     move |y, pa, pb| {
         pa.copy_from_slice(&a[y * width..][..width]);
         pb.copy_from_slice(&b[y * width..][..width]);
@@ -407,19 +488,89 @@ fn taps11_pair(out0: &mut [f32], out1: &mut [f32], s: [&[f32]; SLOTS], w: &[f32;
     }
 }
 
-/// Runs the separable filter and calls `sink` with each output row's SSIM values, top to
-/// bottom. `load(y, a_row, b_row)` writes input row y of each image (values in 0..=255);
+/// Most threads one SSIM uses.
+const MAX_THREADS: usize = 8;
+/// Output pixels per channel below which a band is not worth a thread of its own (spawning
+/// and joining one costs tens of microseconds; filtering 2^15 pixels of three channels, about
+/// a millisecond).
+const MIN_BAND_PIXELS: usize = 1 << 15;
+
+thread_local! {
+    /// [`with_threads`]'s limit for SSIMs computed on this thread.
+    static THREADS: std::cell::Cell<Option<usize>> = const { std::cell::Cell::new(None) };
+    /// One workspace per band, kept between calls on this thread (the batch path then
+    /// allocates no scratch per image); spawned band threads borrow theirs from here.
+    static POOL: std::cell::RefCell<Vec<Workspace>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// How many row bands (threads) to split an `ow` x `oh` map into: [`with_threads`]'s number
+/// where one is set, else the cores available (at most [`MAX_THREADS`]), none smaller than
+/// [`MIN_BAND_PIXELS`].
+fn threads_for(ow: usize, oh: usize) -> usize {
+    static AVAILABLE: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    let available = *AVAILABLE
+        .get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .min(&MAX_THREADS);
+    match THREADS.with(|t| t.get()) {
+        Some(forced) => forced.min(oh).max(1),
+        None => available.min((ow * oh) / MIN_BAND_PIXELS).min(oh).max(1),
+    }
+}
+
+/// Splits `out` (`per_row` entries per map row) into `threads` bands of consecutive rows and
+/// calls `f(workspace, first_row, band)` for each, the first on this thread and the others on
+/// scoped threads. Every row's values are computed the same way whatever band it falls in.
+fn run_bands<T: Send>(
+    out: &mut [T],
+    per_row: usize,
+    threads: usize,
+    f: impl Fn(&mut Workspace, usize, &mut [T]) + Sync,
+) {
+    let oh = out.len() / per_row.max(1);
+    let threads = threads.clamp(1, oh.max(1));
+    POOL.with_borrow_mut(|pool| {
+        if pool.len() < threads {
+            pool.resize_with(threads, Workspace::default);
+        }
+        if threads == 1 {
+            f(&mut pool[0], 0, out);
+            return;
+        }
+        let f = &f;
+        std::thread::scope(|scope| {
+            let (mut rest, mut first) = (out, 0);
+            let mut own = None;
+            for (b, work) in pool.iter_mut().take(threads).enumerate() {
+                let end = (b + 1) * oh / threads;
+                let (band, tail) = std::mem::take(&mut rest).split_at_mut((end - first) * per_row);
+                if b == 0 {
+                    own = Some((work, band));
+                } else {
+                    scope.spawn(move || f(work, first, band));
+                }
+                (rest, first) = (tail, end);
+            }
+            if let Some((work, band)) = own {
+                f(work, 0, band);
+            }
+        });
+    });
+}
+
+/// Runs the separable filter for map rows `first..first + count` and calls `sink(r, values)`
+/// with each map row's SSIM values, top to bottom; the band reads image rows `first..first +
+/// count + 10`. `load(y, a_row, b_row)` writes image row y of each image (values in 0..=255);
 /// `shift` is subtracted from both before forming moments. The caller has validated sizes.
-fn filter_rows(
+fn filter_band(
     work: &mut Workspace,
     width: usize,
-    height: usize,
+    first: usize,
+    count: usize,
     shift: f32,
-    mut load: impl FnMut(usize, &mut [f32], &mut [f32]),
-    mut sink: impl FnMut(&[f32]),
+    load: &impl Fn(usize, &mut [f32], &mut [f32]),
+    mut sink: impl FnMut(usize, &[f32]),
 ) {
     let ow = width - 2 * RADIUS;
-    let oh = height - 2 * RADIUS;
     let w = half_kernel();
     // Offset of map m of input row y in the ring.
     let at = |y: usize, m: usize| ((y % SLOTS) * MAPS + m) * ow;
@@ -429,7 +580,7 @@ fn filter_rows(
     work.moments.resize(2 * MAPS * ow, 0.0);
     work.out.resize(ow, 0.0);
 
-    for y in 0..height {
+    for y in first..first + count + 2 * RADIUS {
         // Moment maps of input row y, shifted.
         {
             let (pa, rest) = work.products.split_at_mut(width);
@@ -456,25 +607,26 @@ fn filter_rows(
             taps11(dst, std::array::from_fn(|k| &src[k..]), &w);
         }
 
-        // Output row r covers input rows r..=r+10. Rows are emitted in pairs (r-1, r) once r
-        // is odd; a final unpaired row (odd output height) is emitted alone.
-        let Some(r) = (y + 1).checked_sub(WIN) else {
+        // Map row first + o covers input rows first + o ..= first + o + 10. Rows are emitted
+        // in pairs (o - 1, o) once o is odd; a final unpaired row (odd count) alone. A pair
+        // computes each row exactly as a single row would, so bands may start anywhere.
+        let Some(o) = (y + 1).checked_sub(WIN + first) else {
             continue;
         };
+        let r = first + o;
         let ring = &work.ring;
         let (m0, m1) = work.moments.split_at_mut(MAPS * ow);
-        let first = if r % 2 == 1 {
-            let first = r - 1;
+        let top = if o % 2 == 1 {
             for (m, (d0, d1)) in m0
                 .chunks_exact_mut(ow)
                 .zip(m1.chunks_exact_mut(ow))
                 .enumerate()
             {
-                let rows = std::array::from_fn(|k| &ring[at(first + k, m)..][..ow]);
+                let rows = std::array::from_fn(|k| &ring[at(r - 1 + k, m)..][..ow]);
                 taps11_pair(d0, d1, rows, &w);
             }
-            first
-        } else if r + 1 == oh {
+            r - 1
+        } else if o + 1 == count {
             for (m, dst) in m0.chunks_exact_mut(ow).enumerate() {
                 let rows = std::array::from_fn(|k| &ring[at(r + k, m)..][..ow]);
                 taps11(dst, rows, &w);
@@ -485,7 +637,7 @@ fn filter_rows(
         };
 
         for (i, moments) in work.moments.chunks_exact(MAPS * ow).enumerate() {
-            if first + i > r {
+            if top + i > r {
                 break;
             }
             let [mx, my, mss, mdd]: [&[f32]; MAPS] =
@@ -494,7 +646,7 @@ fn filter_rows(
             for x in 0..ow {
                 out[x] = ssim_pixel(mx[x], my[x], mss[x], mdd[x], shift);
             }
-            sink(out);
+            sink(top + i, out);
         }
     }
 }

@@ -116,7 +116,12 @@ impl MetricVariant {
 pub fn drawn_region(actual: &RgbaImage, expected: &RgbaImage) -> Vec<bool> {
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
-    Mask::drawn(actual, background).union_grown(&Mask::drawn(expected, background), RADIUS as u32)
+    let (w, h) = (actual.width() as usize, actual.height() as usize);
+    let (a, b) = (
+        Mask::drawn(actual, background),
+        Mask::drawn(expected, background),
+    );
+    super::region::grown_union(a.bits(), b.bits(), w, h, RADIUS)
 }
 
 fn lowest(f: impl Fn(usize) -> f64) -> f64 {

@@ -4,7 +4,7 @@
 
 use super::{median_seconds, BenchFigure};
 use crate::compare::picture::graded_ssim;
-use crate::metric::ssim::ssim_rgb;
+use crate::metric::ssim::{self, ssim_rgb};
 use image::RgbaImage;
 use std::hint::black_box;
 
@@ -44,30 +44,51 @@ pub fn pair(n: u32) -> (RgbaImage, RgbaImage) {
     (draw(0.0, false), draw(2.0, true))
 }
 
-/// The figures at each size: `ssim/canonical/N`, `ssim/graded/N` (region and mask included),
-/// `ssim/image-compare/N` (its gray SSIM on each channel) and `ssim/image-compare-hybrid/N`,
-/// all in ns per pixel per channel (the hybrid: per pixel, it reads all three at once).
+/// The figures at each size: `ssim/canonical/N` (on the threads grading uses),
+/// `ssim/canonical-1-thread/N`, `ssim/graded/N` (region and mask included), `ssim/floor/N` and
+/// `ssim/floor-1-thread/N` (see [`floor`]), `ssim/image-compare/N` (its gray SSIM on each
+/// channel, one thread) and `ssim/image-compare-hybrid/N`, all in ns per pixel per channel
+/// (the hybrid: per pixel, it reads all three at once); then the ratios the targets are stated
+/// in, `ssim/ratio/...` (`x`), from the same run.
 pub fn figures(sizes: &[u32], repetitions: usize, progress: &dyn Fn(&str)) -> Vec<BenchFigure> {
     let mut out = Vec::new();
     for &n in sizes {
-        progress(&format!("SSIM at {n}x{n}"));
         let (a, b) = pair(n);
+        let threads = ssim::threads(n as usize, n as usize);
+        progress(&format!("SSIM at {n}x{n} (canonical on {threads} threads)"));
         let per_channel = 1e9 / (f64::from(n) * f64::from(n) * 3.0);
-        let mut push = |what: &str, seconds: f64, scale: f64| {
+        let mut times = std::collections::BTreeMap::new();
+        let mut push = |what: &'static str, seconds: f64, scale: f64| {
+            times.insert(what, seconds * scale);
             out.push(BenchFigure {
                 name: format!("ssim/{what}/{n}"),
                 value: seconds * scale,
                 unit: "ns/px".into(),
             })
         };
-        let s = median_seconds(repetitions, || {
+        let canonical = || {
             black_box(ssim_rgb(black_box(&a), black_box(&b)).ok());
-        });
-        push("canonical", s, per_channel);
+        };
+        push(
+            "canonical",
+            median_seconds(repetitions, canonical),
+            per_channel,
+        );
+        let s = ssim::with_threads(1, || median_seconds(repetitions, canonical));
+        push("canonical-1-thread", s, per_channel);
         let s = median_seconds(repetitions, || {
             black_box(graded_ssim(black_box(&a), black_box(&b)).ok());
         });
         push("graded", s, per_channel);
+        let mut scratch = Vec::new();
+        let s = median_seconds(repetitions, || {
+            black_box(floor(black_box(&a), black_box(&b), threads, &mut scratch));
+        });
+        push("floor", s, per_channel);
+        let s = median_seconds(repetitions, || {
+            black_box(floor(black_box(&a), black_box(&b), 1, &mut scratch));
+        });
+        push("floor-1-thread", s, per_channel);
         let planes = |img: &RgbaImage| -> [image::GrayImage; 3] {
             std::array::from_fn(|c| {
                 image::GrayImage::from_fn(n, n, |x, y| image::Luma([img.get_pixel(x, y)[c]]))
@@ -100,6 +121,99 @@ pub fn figures(sizes: &[u32], repetitions: usize, progress: &dyn Fn(&str)) -> Ve
             );
         });
         push("image-compare-hybrid", s, per_channel);
+        for (name, over, under) in [
+            ("image-compare-over-canonical", "image-compare", "canonical"),
+            (
+                "image-compare-over-canonical-1-thread",
+                "image-compare",
+                "canonical-1-thread",
+            ),
+            ("graded-over-canonical", "graded", "canonical"),
+            ("canonical-over-floor", "canonical", "floor"),
+            (
+                "canonical-1-thread-over-floor-1-thread",
+                "canonical-1-thread",
+                "floor-1-thread",
+            ),
+        ] {
+            out.push(BenchFigure {
+                name: format!("ssim/ratio/{name}/{n}"),
+                value: times[over] / times[under],
+                unit: "x".into(),
+            });
+        }
     }
     out
+}
+
+/// Arithmetic operations canonical SSIM does per map pixel per channel: forming the four
+/// moment maps (7), the 11-tap horizontal and vertical passes over each (4 x 2 x 16: five adds
+/// folding the symmetric taps, six multiplies, five adds), the SSIM formula (24, one division)
+/// and the f64 row sum (2). No fused multiply-adds: the build targets the baseline CPU.
+pub const OPS_PER_PIXEL: usize = 7 + 4 * 2 * 16 + 24 + 2;
+
+/// The floor canonical SSIM is measured against: the same RGBA bytes streamed in, channel by
+/// channel and row by row, converted to f32 the same way, then as many arithmetic operations
+/// per pixel ([`OPS_PER_PIXEL`]) as independent multiply-add chains in registers, vectorised
+/// by the compiler: no ring of rows, no intermediate planes, no dependence between taps. Runs
+/// on `threads` row bands, like canonical SSIM. Returns a value so the work is not dropped.
+pub fn floor(a: &RgbaImage, b: &RgbaImage, threads: usize, scratch: &mut Vec<f32>) -> f32 {
+    /// Independent chains per pixel, each a multiply and an add per round.
+    const CHAINS: usize = 8;
+    /// Rounds: CHAINS * 2 * ROUNDS, plus the CHAINS - 1 adds joining the chains and the
+    /// CHAINS - 1 offsets seeding them, is OPS_PER_PIXEL (within a couple).
+    const ROUNDS: usize = (OPS_PER_PIXEL - 2 * (CHAINS - 1)) / (2 * CHAINS);
+    let (width, height) = (a.width() as usize, a.height() as usize);
+    let threads = threads.clamp(1, height.max(1));
+    scratch.resize(3 * width * threads, 0.0);
+    let band = |rows: std::ops::Range<usize>, buffer: &mut [f32]| -> f32 {
+        let (pa, rest) = buffer.split_at_mut(width);
+        let (pb, out) = rest.split_at_mut(width);
+        let mut seen = 0.0f32;
+        for c in 0..3 {
+            for y in rows.clone() {
+                let row = 4 * width * y..4 * width * (y + 1);
+                for (dst, src) in [
+                    (&mut *pa, &a.as_raw()[row.clone()]),
+                    (&mut *pb, &b.as_raw()[row]),
+                ] {
+                    for (o, px) in dst.iter_mut().zip(src.chunks_exact(4)) {
+                        *o = f32::from(px[c]);
+                    }
+                }
+                for ((o, &va), &vb) in out.iter_mut().zip(pa.iter()).zip(pb.iter()) {
+                    let mut acc: [f32; CHAINS] = std::array::from_fn(|j| va + j as f32);
+                    for _ in 0..ROUNDS {
+                        for (j, s) in acc.iter_mut().enumerate() {
+                            *s = *s * 0.5 + if j % 2 == 0 { va } else { vb };
+                        }
+                    }
+                    *o = acc.iter().sum();
+                }
+                seen += black_box(out[width / 2]);
+            }
+        }
+        seen
+    };
+    let bands: Vec<(std::ops::Range<usize>, &mut [f32])> = scratch
+        .chunks_exact_mut(3 * width)
+        .enumerate()
+        .map(|(t, buffer)| (t * height / threads..(t + 1) * height / threads, buffer))
+        .collect();
+    let mut bands = bands.into_iter();
+    let Some((rows, buffer)) = bands.next() else {
+        return 0.0;
+    };
+    std::thread::scope(|scope| {
+        let band = &band;
+        let handles: Vec<_> = bands
+            .map(|(rows, buffer)| scope.spawn(move || band(rows, buffer)))
+            .collect();
+        let first = band(rows, buffer);
+        first
+            + handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or(0.0))
+                .sum::<f32>()
+    })
 }

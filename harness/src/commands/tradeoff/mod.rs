@@ -48,6 +48,8 @@ fn write_report(options: &TradeoffOptions) -> anyhow::Result<PathBuf> {
             eprintln!("tradeoff: {what}…");
         }
     };
+    // The metric timings depend on the build and on how busy the machine is.
+    println!("# {}", super::bench::Context::now().line());
     let workspace = Workspace::locate();
     let course = Course::load()?;
     let built = samples::build_all(&workspace, &course, &progress)?;
