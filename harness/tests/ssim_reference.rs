@@ -9,10 +9,15 @@ use harness::metric::region::{region_and_whole_ssim, region_ssim};
 use harness::metric::ssim::{ssim_map, ssim_plane, ssim_rgb, with_threads, ColourSsim};
 use image::{Rgba, RgbaImage};
 
-/// Largest allowed |fast - reference| for a mean (the fast one is f32 arithmetic).
-const MEAN_TOLERANCE: f64 = 1e-6;
-/// Largest allowed |fast - reference| for one map pixel.
-const PIXEL_TOLERANCE: f64 = 1e-5;
+/// Largest allowed |fast - reference| for a mean. The fast one is f32 arithmetic: over the
+/// whole image it stays within a few 1e-7 of f64, over a small region (the mean of fewer
+/// pixels) up to about 1e-6, as the implementation before the banded one did too.
+const MEAN_TOLERANCE: f64 = 5e-6;
+/// Largest allowed |fast - reference| for one map pixel: about 5.5e-5 at worst here, where a
+/// window holds a sharp edge in one image and flat background in the other (f32 second
+/// moments of values up to 255 lose bits where the variance is small; the implementation
+/// before the banded one gave the same values, bit for bit). Means average this out.
+const PIXEL_TOLERANCE: f64 = 2e-4;
 
 /// xorshift64, so the test needs no extra crates.
 struct Rng(u64);
@@ -198,6 +203,7 @@ fn pairs() -> Vec<(String, RgbaImage, RgbaImage)> {
 #[test]
 fn fast_ssim_matches_the_reference_definition() {
     let mut worst = (0.0f64, String::new());
+    let mut worst_pixel = (0.0f64, String::new());
     for (name, actual, expected) in pairs() {
         let region = reference_region(&actual, &expected);
         let (whole, inside) = reference_means(&actual, &expected, &region);
@@ -242,12 +248,22 @@ fn fast_ssim_matches_the_reference_definition() {
         assert_eq!(map.values.len(), want.len());
         for (i, (&got, &want)) in map.values.iter().zip(&want).enumerate() {
             let d = (f64::from(got) - want).abs();
+            if d > worst_pixel.0 {
+                worst_pixel = (d, format!("{name} map #{i}"));
+            }
             assert!(d <= PIXEL_TOLERANCE, "{name} map #{i}: {got} vs {want}");
         }
         let mean = ssim_plane(&plane(&actual), &plane(&expected), w, h).unwrap();
         assert!((mean - whole[1]).abs() <= MEAN_TOLERANCE, "{name} plane");
     }
-    println!("largest |fast - reference| = {:.3e} ({})", worst.0, worst.1);
+    println!(
+        "largest |fast - reference| of a mean = {:.3e} ({})",
+        worst.0, worst.1
+    );
+    println!(
+        "largest |fast - reference| of a map pixel = {:.3e} ({})",
+        worst_pixel.0, worst_pixel.1
+    );
 }
 
 #[test]

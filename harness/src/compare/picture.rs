@@ -3,7 +3,7 @@
 
 use super::diagnose::{Mask, PERMUTATIONS};
 use super::{fraction_not, rgb};
-use crate::metric::region::{grown_union, region_and_whole_ssim, region_ssim};
+use crate::metric::region::{drawn_either_grown, region_and_whole_ssim, region_ssim, DRAWN_LEVELS};
 use crate::metric::ssim::{ColourSsim, SsimError};
 use crate::report::CheckResult;
 use image::RgbaImage;
@@ -61,15 +61,11 @@ fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, 
     }
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
-    let (drawn, wanted) = (
-        Mask::drawn(actual, background),
-        Mask::drawn(expected, background),
-    );
-    Ok(grown_union(
-        drawn.bits(),
-        wanted.bits(),
-        width,
-        height,
+    Ok(drawn_either_grown(
+        actual,
+        expected,
+        background,
+        DRAWN_LEVELS,
         REGION_GROWTH as usize,
     ))
 }

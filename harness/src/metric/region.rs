@@ -24,52 +24,108 @@ pub fn region_and_whole_ssim(
     ssim_rgb_region_and_whole(a, b, region)
 }
 
-/// The pixels set in `a` or `b` (one entry per pixel of a `width` x `height` image, row-major),
-/// grown by `radius` in every direction (a square window): what
-/// `compare::diagnose::Mask::union_grown` gives, computed row by row with contiguous ORs, so
-/// it costs a small fraction of the SSIM it selects for (column-wise passes do not).
-pub fn grown_union(
-    a: &[bool],
-    b: &[bool],
-    width: usize,
-    height: usize,
+/// How far (in levels, in any channel) a pixel may be from the background and still count as
+/// background: `compare::diagnose::Mask::drawn`'s tolerance (a test holds them equal).
+pub const DRAWN_LEVELS: u8 = 8;
+
+/// The region grading averages over: the pixels drawn in `a` or `b` (some channel more than
+/// `levels` from `background`), grown by `radius` in every direction (a square window), one
+/// entry per pixel, row-major. The same as `Mask::drawn(a, ..).union_grown(&Mask::drawn(b, ..),
+/// radius)`, computed in row bands over the cores (as SSIM's, [`super::ssim::threads`]) with
+/// contiguous, vectorisable passes only, so that it costs a small fraction of the SSIM it
+/// selects for. Panics if the images differ in size.
+pub fn drawn_either_grown(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    background: [u8; 3],
+    levels: u8,
     radius: usize,
 ) -> Vec<bool> {
-    assert!(
-        a.len() == width * height && b.len() == width * height,
-        "masks of one size"
-    );
-    // Rows first: each pixel ORs the pixels within `radius` left and right of it.
+    assert_eq!(a.dimensions(), b.dimensions(), "images of one size");
+    let (width, height) = (a.width() as usize, a.height() as usize);
+    if width == 0 || height == 0 {
+        return Vec::new();
+    }
+    let threads = super::ssim::threads(width, height).min(height);
+    let bands = |len: usize| (0..threads).map(move |t| t * len / threads..(t + 1) * len / threads);
+    let [b0, b1, b2] = background;
+    let drawn = |p: &[u8]| {
+        (p[0].abs_diff(b0) > levels) | (p[1].abs_diff(b1) > levels) | (p[2].abs_diff(b2) > levels)
+    };
+    // Rows first: drawn in either image, then OR-ed over `radius` left and right.
     let mut rows = vec![false; width * height];
-    for ((dst, ra), rb) in rows
-        .chunks_exact_mut(width.max(1))
-        .zip(a.chunks_exact(width.max(1)))
-        .zip(b.chunks_exact(width.max(1)))
-    {
-        for off in 0..=radius.min(width.saturating_sub(1)) {
-            // Sources `off` to the right, then `off` to the left.
-            let n = width - off;
-            for (t, (p, q)) in dst[..n].iter_mut().zip(ra[off..].iter().zip(&rb[off..])) {
-                *t |= *p | *q;
+    let row_pass = |first: usize, band: &mut [bool]| {
+        let mut either = vec![false; width];
+        for (i, dst) in band.chunks_exact_mut(width).enumerate() {
+            let bytes = 4 * width * (first + i)..4 * width * (first + i + 1);
+            let (ra, rb) = (&a.as_raw()[bytes.clone()], &b.as_raw()[bytes]);
+            for ((e, pa), pb) in either
+                .iter_mut()
+                .zip(ra.chunks_exact(4))
+                .zip(rb.chunks_exact(4))
+            {
+                *e = drawn(pa) | drawn(pb);
             }
-            for (t, (p, q)) in dst[off..].iter_mut().zip(ra[..n].iter().zip(&rb[..n])) {
-                *t |= *p | *q;
+            for off in 0..=radius.min(width - 1) {
+                // Sources `off` to the right, then `off` to the left.
+                let n = width - off;
+                for (t, s) in dst[..n].iter_mut().zip(&either[off..]) {
+                    *t |= *s;
+                }
+                for (t, s) in dst[off..].iter_mut().zip(&either[..n]) {
+                    *t |= *s;
+                }
             }
         }
-    }
+    };
     // Then columns: each row ORs the rows within `radius` above and below it.
     let mut out = vec![false; width * height];
-    for (y, dst) in out.chunks_exact_mut(width.max(1)).enumerate() {
-        for src in rows[y.saturating_sub(radius) * width..]
-            .chunks_exact(width)
-            .take((y + radius).min(height - 1) + 1 - y.saturating_sub(radius))
-        {
-            for (t, s) in dst.iter_mut().zip(src) {
-                *t |= *s;
+    let column_pass = |rows: &[bool], first: usize, band: &mut [bool]| {
+        for (i, dst) in band.chunks_exact_mut(width).enumerate() {
+            let y = first + i;
+            let (top, bottom) = (y.saturating_sub(radius), (y + radius).min(height - 1));
+            for src in rows[top * width..(bottom + 1) * width].chunks_exact(width) {
+                for (t, s) in dst.iter_mut().zip(src) {
+                    *t |= *s;
+                }
             }
         }
-    }
+    };
+    in_bands(&mut rows, width, bands(height), &row_pass);
+    let rows = &rows;
+    in_bands(
+        &mut out,
+        width,
+        bands(height),
+        &|first: usize, band: &mut [bool]| column_pass(rows, first, band),
+    );
     out
+}
+
+/// Calls `f(first_row, band)` for consecutive row bands of `out` (`width` entries a row), the
+/// first on this thread and the others on scoped threads.
+fn in_bands(
+    out: &mut [bool],
+    width: usize,
+    bands: impl Iterator<Item = std::ops::Range<usize>>,
+    f: &(impl Fn(usize, &mut [bool]) + Sync),
+) {
+    std::thread::scope(|scope| {
+        let mut rest = out;
+        let mut own = None;
+        for rows in bands {
+            let (band, tail) = std::mem::take(&mut rest).split_at_mut(rows.len() * width);
+            rest = tail;
+            if own.is_none() {
+                own = Some((rows.start, band));
+            } else {
+                scope.spawn(move || f(rows.start, band));
+            }
+        }
+        if let Some((first, band)) = own {
+            f(first, band);
+        }
+    });
 }
 
 #[cfg(test)]
@@ -77,34 +133,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn grown_union_is_the_masks_union_grown() {
+    fn drawn_either_grown_is_the_masks_union_grown() {
         use crate::compare::diagnose::Mask;
         let mut state = 0x2545_f491_u32;
-        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48)] {
+        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48), (300, 257)] {
             for density in [1u32, 20, 200] {
                 let mut random = || {
                     RgbaImage::from_fn(w, h, |_, _| {
                         state ^= state << 13;
                         state ^= state >> 17;
                         state ^= state << 5;
-                        let v = if state % 1000 < density { 200 } else { 0 };
-                        image::Rgba([v, 0, 0, 255])
+                        // Mostly the background (40, 50, 60) within a few levels, some drawn,
+                        // some exactly at the tolerance.
+                        let d = if state % 1000 < density {
+                            (state >> 10) as u8
+                        } else {
+                            ((state >> 10) % 17) as u8
+                        };
+                        let c = ((state >> 20) % 3) as usize;
+                        let mut p = [40u8, 50, 60, 255];
+                        p[c] = if state & (1 << 30) != 0 {
+                            p[c].saturating_add(d)
+                        } else {
+                            p[c].saturating_sub(d)
+                        };
+                        image::Rgba(p)
                     })
                 };
                 let (a, b) = (random(), random());
-                let (ma, mb) = (Mask::drawn(&a, [0; 3]), Mask::drawn(&b, [0; 3]));
+                let bg = [40, 50, 60];
+                let (ma, mb) = (Mask::drawn(&a, bg), Mask::drawn(&b, bg));
                 for radius in [0u32, 1, 5, 30] {
-                    assert_eq!(
-                        grown_union(
-                            ma.bits(),
-                            mb.bits(),
-                            w as usize,
-                            h as usize,
-                            radius as usize
-                        ),
-                        ma.union_grown(&mb, radius),
-                        "{w}x{h}, density {density}, radius {radius}"
-                    );
+                    let want = ma.union_grown(&mb, radius);
+                    for threads in [1, 2, 3] {
+                        let got = crate::metric::ssim::with_threads(threads, || {
+                            drawn_either_grown(&a, &b, bg, DRAWN_LEVELS, radius as usize)
+                        });
+                        assert_eq!(
+                            got, want,
+                            "{w}x{h}, density {density}, radius {radius}, {threads} threads"
+                        );
+                    }
                 }
             }
         }

@@ -491,9 +491,9 @@ fn taps11_pair(out0: &mut [f32], out1: &mut [f32], s: [&[f32]; SLOTS], w: &[f32;
 /// Most threads one SSIM uses.
 const MAX_THREADS: usize = 8;
 /// Output pixels per channel below which a band is not worth a thread of its own (spawning
-/// and joining one costs tens of microseconds; filtering 2^15 pixels of three channels, about
-/// a millisecond).
-const MIN_BAND_PIXELS: usize = 1 << 15;
+/// and joining one costs tens of microseconds; filtering 2^14 pixels of three channels, about
+/// half a millisecond). A 256x256 scene gets two bands.
+const MIN_BAND_PIXELS: usize = 1 << 14;
 
 thread_local! {
     /// [`with_threads`]'s limit for SSIMs computed on this thread.

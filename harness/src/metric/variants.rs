@@ -4,7 +4,6 @@
 
 use super::region::region_ssim;
 use super::ssim::{ssim_map, ssim_rgb};
-use crate::compare::diagnose::Mask;
 use image::RgbaImage;
 
 /// The SSIM window's radius, and the region's growth (as `compare::picture` grows it).
@@ -116,12 +115,13 @@ impl MetricVariant {
 pub fn drawn_region(actual: &RgbaImage, expected: &RgbaImage) -> Vec<bool> {
     let bg = expected.get_pixel(0, 0);
     let background = [bg[0], bg[1], bg[2]];
-    let (w, h) = (actual.width() as usize, actual.height() as usize);
-    let (a, b) = (
-        Mask::drawn(actual, background),
-        Mask::drawn(expected, background),
-    );
-    super::region::grown_union(a.bits(), b.bits(), w, h, RADIUS)
+    super::region::drawn_either_grown(
+        actual,
+        expected,
+        background,
+        super::region::DRAWN_LEVELS,
+        RADIUS,
+    )
 }
 
 fn lowest(f: impl Fn(usize) -> f64) -> f64 {
@@ -343,6 +343,7 @@ mod tests {
             })
         };
         let (a, b) = (img(0), img(1));
+        use crate::compare::diagnose::Mask;
         let grown = Mask::drawn(&a, [0, 0, 0]).union_grown(&Mask::drawn(&b, [0, 0, 0]), r as u32);
         for y in 0..h {
             for x in 0..w {
