@@ -408,6 +408,7 @@ mod tests {
                 "canonical",
                 "canonical-1-thread",
                 "graded",
+                "region-mask",
                 "floor",
                 "floor-1-thread",
                 "image-compare",

@@ -4,6 +4,7 @@
 
 use super::{median_seconds, BenchFigure};
 use crate::compare::picture::graded_ssim;
+use crate::metric::region::{drawn_either_grown, DRAWN_LEVELS};
 use crate::metric::ssim::{self, ssim_rgb};
 use image::RgbaImage;
 use std::hint::black_box;
@@ -45,7 +46,8 @@ pub fn pair(n: u32) -> (RgbaImage, RgbaImage) {
 }
 
 /// The figures at each size: `ssim/canonical/N` (on the threads grading uses),
-/// `ssim/canonical-1-thread/N`, `ssim/graded/N` (region and mask included), `ssim/floor/N` and
+/// `ssim/canonical-1-thread/N`, `ssim/graded/N` (region and mask included), `ssim/region-mask/N`
+/// (the drawn region alone, what grading adds to canonical), `ssim/floor/N` and
 /// `ssim/floor-1-thread/N` (see [`floor`]), `ssim/image-compare/N` (its gray SSIM on each
 /// channel, one thread) and `ssim/image-compare-hybrid/N`, all in ns per pixel per channel
 /// (the hybrid: per pixel, it reads all three at once); then the ratios the targets are stated
@@ -80,6 +82,18 @@ pub fn figures(sizes: &[u32], repetitions: usize, progress: &dyn Fn(&str)) -> Ve
             black_box(graded_ssim(black_box(&a), black_box(&b)).ok());
         });
         push("graded", s, per_channel);
+        // What grading adds to canonical SSIM: the drawn region it averages over.
+        let corner = b.get_pixel(0, 0);
+        let s = median_seconds(repetitions, || {
+            black_box(drawn_either_grown(
+                black_box(&a),
+                black_box(&b),
+                [corner[0], corner[1], corner[2]],
+                DRAWN_LEVELS,
+                5,
+            ));
+        });
+        push("region-mask", s, per_channel);
         let mut scratch = Vec::new();
         let s = median_seconds(repetitions, || {
             black_box(floor(black_box(&a), black_box(&b), threads, &mut scratch));
@@ -129,6 +143,7 @@ pub fn figures(sizes: &[u32], repetitions: usize, progress: &dyn Fn(&str)) -> Ve
                 "canonical-1-thread",
             ),
             ("graded-over-canonical", "graded", "canonical"),
+            ("region-mask-over-canonical", "region-mask", "canonical"),
             ("canonical-over-floor", "canonical", "floor"),
             (
                 "canonical-1-thread-over-floor-1-thread",
