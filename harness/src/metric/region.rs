@@ -5,7 +5,7 @@
 //! grey in both. Averaging the SSIM map only where either image differs from the background
 //! (grown by the window's radius, so edges count) makes the score about the shape.
 
-use super::ssim::{ssim_rgb_region, ColourSsim, SsimError};
+use super::ssim::{ssim_rgb_region, ssim_rgb_region_and_whole, ColourSsim, SsimError};
 use image::RgbaImage;
 
 /// Mean SSIM per channel over the pixels where `region` is true (`region` has one entry per
@@ -14,9 +14,185 @@ pub fn region_ssim(a: &RgbaImage, b: &RgbaImage, region: &[bool]) -> Result<Colo
     ssim_rgb_region(a, b, region)
 }
 
+/// [`region_ssim`] and the whole-image SSIM, `(region, whole)`, from one SSIM map per channel
+/// (what grading reports: the score and `ssim_whole_image`).
+pub fn region_and_whole_ssim(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    region: &[bool],
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    ssim_rgb_region_and_whole(a, b, region)
+}
+
+/// How far (in levels, in any channel) a pixel may be from the background and still count as
+/// background: `compare::diagnose::Mask::drawn`'s tolerance (a test holds them equal).
+pub const DRAWN_LEVELS: u8 = 8;
+
+/// The region grading averages over: the pixels drawn in `a` or `b` (some channel more than
+/// `levels` from `background`), grown by `radius` in every direction (a square window), one
+/// entry per pixel, row-major. The same as `Mask::drawn(a, ..).union_grown(&Mask::drawn(b, ..),
+/// radius)`, computed in row bands over the cores (as SSIM's, [`super::ssim::threads`]) with
+/// contiguous, vectorisable passes only, so that it costs a small fraction of the SSIM it
+/// selects for. Panics if the images differ in size.
+pub fn drawn_either_grown(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    background: [u8; 3],
+    levels: u8,
+    radius: usize,
+) -> Vec<bool> {
+    assert_eq!(a.dimensions(), b.dimensions(), "images of one size");
+    let (width, height) = (a.width() as usize, a.height() as usize);
+    if width == 0 || height == 0 {
+        return Vec::new();
+    }
+    let threads = super::ssim::threads(width, height).min(height);
+    let bands = |len: usize| (0..threads).map(move |t| t * len / threads..(t + 1) * len / threads);
+    let [b0, b1, b2] = background;
+    let drawn = |p: &[u8]| {
+        (p[0].abs_diff(b0) > levels) | (p[1].abs_diff(b1) > levels) | (p[2].abs_diff(b2) > levels)
+    };
+    // Rows first: drawn in either image, then OR-ed over `radius` left and right.
+    let mut rows = vec![false; width * height];
+    let row_pass = |first: usize, band: &mut [bool]| {
+        let mut either = vec![false; width];
+        for (i, dst) in band.chunks_exact_mut(width).enumerate() {
+            let bytes = 4 * width * (first + i)..4 * width * (first + i + 1);
+            let (ra, rb) = (&a.as_raw()[bytes.clone()], &b.as_raw()[bytes]);
+            for ((e, pa), pb) in either
+                .iter_mut()
+                .zip(ra.chunks_exact(4))
+                .zip(rb.chunks_exact(4))
+            {
+                *e = drawn(pa) | drawn(pb);
+            }
+            for off in 0..=radius.min(width - 1) {
+                // Sources `off` to the right, then `off` to the left.
+                let n = width - off;
+                for (t, s) in dst[..n].iter_mut().zip(&either[off..]) {
+                    *t |= *s;
+                }
+                for (t, s) in dst[off..].iter_mut().zip(&either[..n]) {
+                    *t |= *s;
+                }
+            }
+        }
+    };
+    // Then columns: each row ORs the rows within `radius` above and below it.
+    let mut out = vec![false; width * height];
+    let column_pass = |rows: &[bool], first: usize, band: &mut [bool]| {
+        for (i, dst) in band.chunks_exact_mut(width).enumerate() {
+            let y = first + i;
+            let (top, bottom) = (y.saturating_sub(radius), (y + radius).min(height - 1));
+            for src in rows[top * width..(bottom + 1) * width].chunks_exact(width) {
+                for (t, s) in dst.iter_mut().zip(src) {
+                    *t |= *s;
+                }
+            }
+        }
+    };
+    in_bands(&mut rows, width, bands(height), &row_pass);
+    let rows = &rows;
+    in_bands(
+        &mut out,
+        width,
+        bands(height),
+        &|first: usize, band: &mut [bool]| column_pass(rows, first, band),
+    );
+    out
+}
+
+/// Calls `f(first_row, band)` for consecutive row bands of `out` (`width` entries a row), the
+/// first on this thread and the others on scoped threads.
+fn in_bands(
+    out: &mut [bool],
+    width: usize,
+    bands: impl Iterator<Item = std::ops::Range<usize>>,
+    f: &(impl Fn(usize, &mut [bool]) + Sync),
+) {
+    std::thread::scope(|scope| {
+        let mut rest = out;
+        let mut own = None;
+        for rows in bands {
+            let (band, tail) = std::mem::take(&mut rest).split_at_mut(rows.len() * width);
+            rest = tail;
+            if own.is_none() {
+                own = Some((rows.start, band));
+            } else {
+                scope.spawn(move || f(rows.start, band));
+            }
+        }
+        if let Some((first, band)) = own {
+            f(first, band);
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn drawn_either_grown_is_the_masks_union_grown() {
+        use crate::compare::diagnose::Mask;
+        let mut state = 0x2545_f491_u32;
+        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48), (300, 257)] {
+            for density in [1u32, 20, 200] {
+                let mut random = || {
+                    RgbaImage::from_fn(w, h, |_, _| {
+                        state ^= state << 13;
+                        state ^= state >> 17;
+                        state ^= state << 5;
+                        // Mostly the background (40, 50, 60) within a few levels, some drawn,
+                        // some exactly at the tolerance.
+                        let d = if state % 1000 < density {
+                            (state >> 10) as u8
+                        } else {
+                            ((state >> 10) % 17) as u8
+                        };
+                        let c = ((state >> 20) % 3) as usize;
+                        let mut p = [40u8, 50, 60, 255];
+                        p[c] = if state & (1 << 30) != 0 {
+                            p[c].saturating_add(d)
+                        } else {
+                            p[c].saturating_sub(d)
+                        };
+                        image::Rgba(p)
+                    })
+                };
+                let (a, b) = (random(), random());
+                let bg = [40, 50, 60];
+                let (ma, mb) = (Mask::drawn(&a, bg), Mask::drawn(&b, bg));
+                for radius in [0u32, 1, 5, 30] {
+                    let want = ma.union_grown(&mb, radius);
+                    for threads in [1, 2, 3] {
+                        let got = crate::metric::ssim::with_threads(threads, || {
+                            drawn_either_grown(&a, &b, bg, DRAWN_LEVELS, radius as usize)
+                        });
+                        assert_eq!(
+                            got, want,
+                            "{w}x{h}, density {density}, radius {radius}, {threads} threads"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn region_and_whole_are_the_two_separate_figures() {
+        let a = RgbaImage::from_fn(40, 33, |x, y| {
+            image::Rgba([(x * 6) as u8, (y * 7) as u8, 90, 255])
+        });
+        let b = RgbaImage::from_fn(40, 33, |x, y| {
+            image::Rgba([(x * 6) as u8, (y * 7 + x % 5) as u8, 91, 255])
+        });
+        let region: Vec<bool> = (0..40 * 33).map(|i| i % 40 < 19).collect();
+        let (inside, whole) = region_and_whole_ssim(&a, &b, &region).unwrap();
+        assert_eq!(inside, region_ssim(&a, &b, &region).unwrap());
+        assert_eq!(whole, super::super::ssim::ssim_rgb(&a, &b).unwrap());
+        assert_ne!(inside, whole);
+    }
 
     #[test]
     fn the_background_does_not_vote() {
