@@ -9,10 +9,44 @@ use crate::report::CheckResult;
 use anyhow::{bail, Context};
 use headless::Particle;
 use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
 
 /// The initial particles of a scene: `random` (the course's ranges, seeded), or a hard case by
 /// its name (`walls`, `subnormals`, `crosses-box-in-one-step`, `on-attractor`, ...).
-pub fn initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
+///
+/// Made once per process and shared: the runner's input file and the grading of the same
+/// scene read the same state (the large scene's is a million particles).
+pub fn initial_state(sim: &SimulationSpec) -> anyhow::Result<Arc<Vec<Particle>>> {
+    static MADE: Mutex<Vec<(String, Arc<Vec<Particle>>)>> = Mutex::new(Vec::new());
+    /// States kept: a batch of hidden variants would otherwise keep every one it made.
+    const KEPT: usize = 24;
+    let params = sim.effect_params();
+    let key = format!(
+        "{} {} {} {:08x} {:?}",
+        sim.case,
+        sim.particles,
+        sim.seed,
+        sim.dt.to_bits(),
+        bytemuck::bytes_of(&params)
+    );
+    if let Some((_, state)) = MADE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .iter()
+        .find(|(k, _)| *k == key)
+    {
+        return Ok(Arc::clone(state));
+    }
+    let state = Arc::new(make_initial_state(sim)?);
+    let mut made = MADE.lock().unwrap_or_else(|p| p.into_inner());
+    if made.len() >= KEPT {
+        made.remove(0);
+    }
+    made.push((key, Arc::clone(&state)));
+    Ok(state)
+}
+
+fn make_initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
     let state = match sim.case.as_str() {
         "random" => seeded(sim.particles as usize, sim.seed),
         name => {

@@ -1,6 +1,6 @@
 //! The child side of the runner protocol: read the request, render each scene, write raw outputs.
 
-use crate::particles::{read_storage, Particle};
+use crate::particles::{Particle, StorageReader};
 use crate::protocol::{
     AdapterReport, OutputFile, Request, Response, SceneOutcome, SceneRequest, SceneResponse,
     PROTOCOL_VERSION, REQUEST_ENV, RESPONSE_FILE,
@@ -207,10 +207,12 @@ fn draw_simulation<S: Simulation>(
     let mut simulation = S::new(gpu, target, &particles, &sim.effects);
     let mut outputs = Vec::new();
     let size = bytes.len() as u64;
+    let mut reader: Option<StorageReader> = None;
     for step in 1..=sim.steps {
         simulation.step(gpu, sim.dt);
         if sim.checkpoints.contains(&step) {
-            let state = read_storage(&gpu.device, &gpu.queue, simulation.particle_buffer(), size);
+            let reader = reader.get_or_insert_with(|| StorageReader::new(&gpu.device, size));
+            let state = reader.read(&gpu.device, &gpu.queue, simulation.particle_buffer());
             outputs.push(write_output(
                 output_dir,
                 &scene.name,

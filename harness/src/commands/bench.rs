@@ -180,9 +180,10 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
     let mut failure = None;
     if !options.cpu_only {
         progress("ex5 solution's steps on the GPU adapter");
-        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 3] = [
+        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 4] = [
             &|| gpu_particles(&sizes, options.steps, &options.check),
             &|| end_to_end::check_figures(options.runs, &progress),
+            &|| end_to_end::course_figures(options.runs, &progress),
             &|| end_to_end::batch_figures(options.batch, &progress),
         ];
         for step in steps {

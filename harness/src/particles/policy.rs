@@ -148,6 +148,13 @@ impl WallObserver<f32> for Tracer<'_> {
 
 /// What a correct GPU may produce for one interval: the reference's variants from the
 /// interval's start, and the reference's bounce decisions.
+///
+/// Only the unfused variant (lavapipe's arithmetic) is computed for every particle, in the
+/// same pass as the traces. The other variants of the policy are listed in `variants` with an
+/// empty state: [`compare`] computes them for a particle only when no computed variant
+/// matches it bit for bit, so a GPU that computes like lavapipe costs one run, and one that
+/// fuses costs the other variants for the particles where fusing made a difference. The
+/// verdict is the same as with every variant computed for every particle.
 #[derive(Debug, Clone)]
 pub struct Reference {
     /// The simulation.
@@ -161,14 +168,20 @@ pub struct Reference {
     /// The interval's starting state (the initial state, or the GPU's at the previous
     /// checkpoint).
     pub start: Vec<Particle>,
-    /// Each variant's state after the interval; [`Variant::Unfused`] first.
+    /// Each variant's state after the interval; [`Variant::Unfused`] first, always computed.
+    /// An empty state (for a non-empty `start`) means "computed per particle on demand".
     pub variants: Vec<(Variant, Vec<Particle>)>,
     /// The unfused run's bounce decisions, per particle (lockstep only; empty otherwise).
     pub traces: Vec<Trace>,
 }
 
+/// Particle-steps below which an interval is computed on one thread: spawning costs more
+/// than it saves on the small hard cases.
+const PARALLEL_PARTICLE_STEPS: u64 = 200_000;
+
 impl Reference {
-    /// Runs every variant `steps` steps from `start`.
+    /// Runs the unfused variant `steps` steps from `start` (with its traces, in lockstep mode
+    /// with bounce), and lists the policy's other variants for on-demand computation.
     pub fn compute(
         simulation: &Simulation,
         start: &[Particle],
@@ -177,33 +190,50 @@ impl Reference {
         steps: u32,
         policy: &Policy,
     ) -> Reference {
-        let others = policy.variants.iter().copied();
-        let variants = std::iter::once(Variant::Unfused)
-            .chain(others.filter(|&v| v != Variant::Unfused))
-            .map(|v| {
-                let mut state = start.to_vec();
-                simulation.run_variant(v, &mut state, dt, steps);
-                (v, state)
-            })
-            .collect();
-        let mut traces = Vec::new();
-        if policy.lockstep_mode() && simulation.effects().contains(EffectName::Bounce) {
-            traces = start
-                .iter()
-                .map(|&p| {
-                    let mut trace = Trace::default();
+        let traced = policy.lockstep_mode() && simulation.effects().contains(EffectName::Bounce);
+        let mut unfused = start.to_vec();
+        let mut traces = if traced {
+            vec![Trace::default(); start.len()]
+        } else {
+            Vec::new()
+        };
+        let run = |state: &mut [Particle], traces: &mut [Trace]| {
+            if traced {
+                for (p, trace) in state.iter_mut().zip(traces) {
                     let mut tracer = Tracer {
-                        trace: &mut trace,
+                        trace,
                         step: 0,
                         policy,
                         dt,
                     };
-                    let mut p = p;
-                    simulation.run_observed(&mut p, dt, steps, &mut tracer);
-                    trace
-                })
-                .collect();
+                    simulation.run_observed(p, dt, steps, &mut tracer);
+                }
+            } else {
+                simulation.run_variant(Variant::Unfused, state, dt, steps);
+            }
+        };
+        let threads = worker_threads(start.len() as u64 * u64::from(steps));
+        if threads > 1 {
+            let chunk = start.len().div_ceil(threads);
+            let run = &run;
+            std::thread::scope(|scope| {
+                let mut trace_chunks = traces.chunks_mut(if traced { chunk } else { usize::MAX });
+                for state in unfused.chunks_mut(chunk) {
+                    let t = trace_chunks.next().unwrap_or_default();
+                    scope.spawn(move || run(state, t));
+                }
+            });
+        } else {
+            run(&mut unfused, &mut traces);
         }
+        let others = policy.variants.iter().copied();
+        let variants = std::iter::once((Variant::Unfused, unfused))
+            .chain(
+                others
+                    .filter(|&v| v != Variant::Unfused)
+                    .map(|v| (v, Vec::new())),
+            )
+            .collect();
         Reference {
             simulation: *simulation,
             dt,
@@ -219,6 +249,33 @@ impl Reference {
     pub fn expected(&self) -> &[Particle] {
         &self.variants[0].1
     }
+
+    /// Variant `v`'s state of particle `i`: the computed one, or computed now from the
+    /// interval's start.
+    fn variant_state(&self, v: usize, i: usize) -> Particle {
+        let (variant, state) = &self.variants[v];
+        match state.get(i) {
+            Some(p) => *p,
+            None => {
+                let mut p = [self.start[i]];
+                self.simulation
+                    .run_variant(*variant, &mut p, self.dt, self.steps);
+                p[0]
+            }
+        }
+    }
+}
+
+/// Threads worth using for `work` particle-steps: the machine's cores (at most 4), or one
+/// below [`PARALLEL_PARTICLE_STEPS`].
+fn worker_threads(work: u64) -> usize {
+    if work < PARALLEL_PARTICLE_STEPS {
+        return 1;
+    }
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(4)
 }
 
 /// A component of a particle.
@@ -340,7 +397,10 @@ pub struct Comparison {
     pub statistics: Vec<Statistic>,
     /// Particles accepted only because a bounce decision was within rounding of a wall.
     pub wall_ambiguous: usize,
-    /// Particles bit-identical to each variant's result: which arithmetic the GPU used.
+    /// Particles bit-identical to each variant's result, each counted under the first variant
+    /// (in [`Reference::variants`] order) it matches exactly: which arithmetic the GPU used.
+    /// A GPU that fuses shows its particles under `Unfused` where fusing changed nothing and
+    /// under `Fused` elsewhere; none are counted when particles are not checked one by one.
     pub exact: Vec<(Variant, usize)>,
     /// Likely causes of a failure, most specific first.
     pub causes: Vec<Cause>,
@@ -385,9 +445,6 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
     let a_max = acceleration_bound(reference);
     let mut largest_ratio = -1.0f32;
     for (i, a) in actual.iter().enumerate() {
-        for (slot, (_, state)) in c.exact.iter_mut().zip(&reference.variants) {
-            slot.1 += usize::from(*a == state[i]);
-        }
         if !finite(a) {
             let has_nan = Component::ALL.iter().any(|k| k.of(a).is_nan());
             let slot = if has_nan { &mut c.nan } else { &mut c.infinite };
@@ -410,7 +467,7 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
         if !per_particle {
             continue;
         }
-        let (mut worst, mut ratio) = closest(reference, i, a, policy);
+        let (mut worst, mut ratio) = closest(reference, i, a, policy, &mut c.exact);
         if ratio > 1.0 && policy.lockstep_mode() {
             if let Some(t) = reference.traces.get(i).filter(|t| t.near_wall != [0, 0]) {
                 let r = with_wall_slack(reference, i, a, policy, t, a_max);
@@ -446,29 +503,38 @@ pub fn compare(reference: &Reference, actual: &[Particle], policy: &Policy) -> C
 }
 
 /// The variant closest to `a` for particle `i`: its worst component, and the ratio of that
-/// component's error to its tolerance.
-fn closest(reference: &Reference, i: usize, a: &Particle, policy: &Policy) -> (Mismatch, f32) {
+/// component's error to its tolerance. Variants are tried in order and the first bit-exact
+/// one ends the search (counted in `exact`), so the on-demand variants are computed only for
+/// particles the unfused one does not match exactly.
+fn closest(
+    reference: &Reference,
+    i: usize,
+    a: &Particle,
+    policy: &Policy,
+    exact: &mut [(Variant, usize)],
+) -> (Mismatch, f32) {
     let unit = policy.ulps_per_step * reference.steps as f32 * f32::EPSILON;
-    let mut best = (f32::INFINITY, 0usize, 0usize);
-    for (v, (_, state)) in reference.variants.iter().enumerate() {
-        let (ratio, component) = ratio(&state[i], a, unit, reference.dt);
+    let mut best = (f32::INFINITY, 0usize, reference.variants[0].1[i]);
+    for (v, slot) in exact.iter_mut().enumerate() {
+        let e = reference.variant_state(v, i);
+        let (ratio, component) = ratio(&e, a, unit, reference.dt);
         if ratio < best.0 {
-            best = (ratio, component, v);
+            best = (ratio, component, e);
             if ratio == 0.0 {
+                slot.1 += 1;
                 break;
             }
         }
     }
-    let (ratio, component, v) = best;
-    let e = &reference.variants[v].1[i];
+    let (ratio, component, e) = best;
     let k = Component::ALL[component];
-    let scale = tolerance_scale(e, component, reference.dt);
+    let scale = tolerance_scale(&e, component, reference.dt);
     let mismatch = Mismatch {
         index: i,
         expected: reference.expected()[i],
         actual: *a,
         component: k,
-        error: (k.of(a) - k.of(e)).abs(),
+        error: (k.of(a) - k.of(&e)).abs(),
         tolerance: unit * scale,
     };
     (mismatch, ratio)

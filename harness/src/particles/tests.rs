@@ -298,10 +298,15 @@ fn a_correct_run_passes_in_both_modes_and_reports_the_gpus_arithmetic() {
     assert!(lock.passed);
     assert_eq!(lock.comparisons.len(), 4);
     // The GPU state is bit-identical to the fused variant: the report says which arithmetic
-    // the adapter used.
+    // the adapter used. Each particle counts under the first variant it matches exactly, so
+    // the ones fusing changed nothing count as unfused; the fused variant was computed (on
+    // demand) only for the others, and matches every one of them.
     let exact = &lock.comparisons[3].exact;
-    assert_eq!(exact[1], (Variant::Fused, 10_000));
-    assert!(exact[0].1 < 10_000);
+    assert_eq!(exact[0].0, Variant::Unfused);
+    assert_eq!(exact[1].0, Variant::Fused);
+    assert_eq!(exact[0].1 + exact[1].1, 10_000);
+    assert!(exact[0].1 < 10_000 && exact[1].1 > 0);
+    assert!(exact[2..].iter().all(|(_, n)| *n == 0));
     let end = check_run(&sim, SURVEY_DT, &initial, &read, &Policy::end_of_run());
     assert!(end.passed && end.comparisons.len() == 1);
     assert_eq!(Mode::EndOfRun.checkpoints(100), [100]);

@@ -1,6 +1,7 @@
 //! Whole-process figures for `harness bench`: `check ex2` on a copy of the solution after a
-//! WGSL-only edit and after a Rust edit, and batch grading throughput, each timed around the
-//! built `harness` binary itself (std::env::current_exe) as a student or CI would run it.
+//! WGSL-only edit and after a Rust edit, `check ex5 --solution` and `check --all --solution`
+//! warm, and batch grading throughput, each timed around the built `harness` binary itself
+//! (std::env::current_exe) as a student or CI would run it.
 
 use super::BenchFigure;
 use crate::workspace::Workspace;
@@ -102,6 +103,38 @@ pub fn check_figures(runs: usize, progress: &dyn Fn(&str)) -> anyhow::Result<Vec
             unit: "ms".into(),
         },
     ])
+}
+
+/// `check/ex5/solution` and `check/all`: the median of `runs` whole-process warm checks of the
+/// solutions (after one run that builds whatever is not built yet), the particle exercise on
+/// its own and the whole course.
+pub fn course_figures(runs: usize, progress: &dyn Fn(&str)) -> anyhow::Result<Vec<BenchFigure>> {
+    let mut out = Vec::new();
+    for (name, args) in [
+        (
+            "check/ex5/solution",
+            &["check", "ex5", "--solution", "-q"][..],
+        ),
+        ("check/all", &["check", "--all", "--solution", "-q"][..]),
+    ] {
+        progress(&format!("`harness {}`: a first run builds", args.join(" ")));
+        timed(args, 0)?;
+        let mut times = Vec::new();
+        for i in 0..runs {
+            progress(&format!(
+                "`harness {}` warm ({}/{runs})",
+                args.join(" "),
+                i + 1
+            ));
+            times.push(timed(args, 0)?);
+        }
+        out.push(BenchFigure {
+            name: name.into(),
+            value: median_ms(times),
+            unit: "ms".into(),
+        });
+    }
+    Ok(out)
 }
 
 /// `batch/throughput/...`: `harness grade ex2` over `count` copies of the solution, whose
