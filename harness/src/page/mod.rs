@@ -266,9 +266,11 @@ fn scene_pictures(
                 }
                 Err(why) => shots.push(Shot::absent("expected", "expected", why)),
             }
+            // The row's verdict is the particle check's: the marks illustrate it (the
+            // render's own check heads the scene's section above).
             rows.push(Row {
-                label: "final image and particles".into(),
-                check: Some(scene_check),
+                label: "your render, and your particles against the CPU reference".into(),
+                check: Some(format!("particles:{}", scene.name)),
                 note,
                 shots,
             });
