@@ -8,8 +8,16 @@ const EXERCISES: [&str; 7] = ["ex1", "ex2", "ex3", "ex4", "ex5", "ex6", "ex7"];
 #[test]
 fn every_solution_scores_full_marks() {
     for ex in EXERCISES {
-        let run = harness(&["check", ex, "--solution", "--format", "json", "-q"]);
+        let mut args = vec!["check", ex, "--solution", "--format", "json", "-q"];
+        // ex5's grading also writes its page: page.rs checks it from this same run.
+        if ex == "ex5" {
+            args.push("--page");
+        }
+        let run = harness(&args);
         assert_eq!(run.code(), 0, "{}", run.explain());
+        if ex == "ex5" {
+            crate::page::assert_passed_ex5_page(&run);
+        }
         let report = run.json();
         assert_eq!(report["passed"], true, "{}", run.explain());
         assert!(report["max_score"].as_f64().unwrap() > 0.0);

@@ -1,7 +1,8 @@
 //! The student's page (`check --page`, `watch --page`, `watch --serve`) in a real headless
 //! Chromium: it loads with a clean console, every image decodes, each image sits where the
 //! report says (the screenshot's pixels there are the image's), and the page is the JSON
-//! report rendered a second time. One grading per fixture.
+//! report rendered a second time. One grading per fixture (the ex5 solution's is
+//! `course::every_solution_scores_full_marks`'s).
 
 use crate::browser;
 use crate::support::{harness, materialise, root, Run};
@@ -22,6 +23,12 @@ fn check_page(args: &[&str]) -> (Run, GradeReport, PathBuf, String) {
     all.extend_from_slice(args);
     all.extend_from_slice(&["--format", "json", "--page", "-q"]);
     let run = harness(&all);
+    let (report, path, html) = page_of(&run);
+    (run, report, path, html)
+}
+
+/// The JSON report of a `check --format json --page` run, the page's path and its text.
+fn page_of(run: &Run) -> (GradeReport, PathBuf, String) {
     let json: GradeReport = serde_json::from_value(run.json()).expect("a report");
     let stderr = String::from_utf8_lossy(&run.output.stderr).into_owned();
     let path = stderr
@@ -34,7 +41,7 @@ fn check_page(args: &[&str]) -> (Run, GradeReport, PathBuf, String) {
         path.display()
     );
     let html = std::fs::read_to_string(&path).unwrap();
-    (run, json, path, html)
+    (json, path, html)
 }
 
 /// The page is the JSON report rendered again: the report embedded in it is the same object.
@@ -222,10 +229,11 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
         .any(|m| m.0 == "triangle" && m.1 == "difference"));
 }
 
-#[test]
-fn a_passed_ex5_page_shows_every_particle_scene_with_nothing_marked() {
-    let (run, report, path, html) = check_page(&["ex5", "--solution"]);
-    assert_eq!(run.code(), 0, "{}", run.explain());
+/// The page of the passing ex5 solution shows every particle scene with nothing marked. Called
+/// from `course::every_solution_scores_full_marks` on its `check ex5 --solution --page` run, so
+/// the solution is graded once for both.
+pub fn assert_passed_ex5_page(run: &Run) {
+    let (report, path, html) = page_of(run);
     assert_same_report(&report, &html);
     let scenes: Vec<&str> = report
         .checks
