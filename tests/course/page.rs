@@ -74,8 +74,9 @@ fn assert_same_report(json: &GradeReport, html: &str) {
     assert!(!html.contains("src=\"file:"));
 }
 
-/// Chromium on `url` with the fixed window: the DOM after load and a screenshot.
-fn open(url: &str, name: &str) -> (String, Vec<String>, RgbaImage) {
+/// Chromium on `url` with the fixed window: the DOM after load and, when asked, a screenshot
+/// (a second browser run; a 1x1 placeholder otherwise).
+fn open(url: &str, name: &str, screenshot: bool) -> (String, Vec<String>, RgbaImage) {
     let profile =
         std::env::temp_dir().join(format!("shader-kata-page-{}-{name}", std::process::id()));
     let shot = profile.with_extension("png");
@@ -106,8 +107,12 @@ fn open(url: &str, name: &str) -> (String, Vec<String>, RgbaImage) {
         output
     };
     let dom = chromium(&["--dump-dom".to_string()]);
-    chromium(&[format!("--screenshot={}", shot.display())]);
-    let image = image::open(&shot).expect("a screenshot").to_rgba8();
+    let image = if screenshot {
+        chromium(&[format!("--screenshot={}", shot.display())]);
+        image::open(&shot).expect("a screenshot").to_rgba8()
+    } else {
+        RgbaImage::new(1, 1)
+    };
     let _ = std::fs::remove_dir_all(&profile);
     let _ = std::fs::remove_file(&shot);
     let console = String::from_utf8_lossy(&dom.stderr)
@@ -204,7 +209,7 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
     assert!(section.contains("hint: "));
     assert!(section.contains("<code>channels_swapped</code>"));
     let url = format!("file://{}", path.display());
-    let (dom, console, shot) = open(&url, "ex2");
+    let (dom, console, shot) = open(&url, "ex2", true);
     assert_loaded(&dom, &console, &html, &report);
     assert_not_blank(&shot);
     // Each image where the report's artifacts say: yours and the expected one.
@@ -255,7 +260,7 @@ pub fn assert_passed_ex5_page(run: &Run) {
         scenes.len()
     );
     assert!(html.contains(" of 10000 particles out of tolerance"));
-    let (dom, console, shot) = open(&format!("file://{}", path.display()), "ex5");
+    let (dom, console, shot) = open(&format!("file://{}", path.display()), "ex5", true);
     assert_loaded(&dom, &console, &html, &report);
     assert_not_blank(&shot);
     assert_eq!(
@@ -377,7 +382,7 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
         (url.clone(), "served"),
         (format!("file://{}", page.display()), "file"),
     ] {
-        let (dom, console, _) = open(&where_, name);
+        let (dom, console, _) = open(&where_, name, false);
         assert!(console.is_empty(), "{name}: {console:#?}");
         assert!(dom.contains(harness::page::html::OK_MARKER), "{name}");
         assert!(
@@ -391,7 +396,7 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
         format!("kataStatus({{\"generation\":\"\",\"grading\":true,\"page\":\"{file}\"}});\n"),
     )
     .unwrap();
-    let (dom, _, _) = open(&url, "grading");
+    let (dom, _, _) = open(&url, "grading", false);
     assert!(dom.contains("grading…"), "{dom}");
     drop(child);
     let _ = std::fs::remove_dir_all(&dir);
