@@ -479,6 +479,57 @@ mod tests {
     }
 
     #[test]
+    fn an_animated_exercise_shows_its_times_as_one_strip_in_order() {
+        let checks = ["t0", "t1"]
+            .iter()
+            .map(|n| CheckResult::new(format!("scene:{n}"), format!("scene {n}"), 5.0).pass("ok"))
+            .collect();
+        let report = GradeReport::new(
+            "ex3",
+            "Animate",
+            "exercises/ex3".into(),
+            None,
+            checks,
+            Default::default(),
+        );
+        let scene = |name: &str, time: f32| ScenePictures {
+            name: name.into(),
+            time,
+            rows: vec![Row {
+                label: "final image".into(),
+                check: Some(format!("scene:{name}")),
+                note: None,
+                shots: ["actual", "expected", "difference"]
+                    .into_iter()
+                    .map(|k| Shot::new(k, k, image::RgbaImage::new(256, 256)))
+                    .collect(),
+            }],
+        };
+        let page = Page {
+            report,
+            animated: true,
+            scenes: vec![scene("t0", 0.0), scene("t1", 1.0)],
+            live: None,
+            file: "ex3.html".into(),
+        };
+        let html = render(&page).unwrap();
+        let strip = &html[html.find("id=\"strip\"").unwrap()..html.find("</table>").unwrap()];
+        let (t0, t1) = (
+            strip.find("t = 0 s").unwrap(),
+            strip.find("t = 1 s").unwrap(),
+        );
+        assert!(t0 < t1, "columns in time order");
+        assert_eq!(strip.matches("<img ").count(), 6, "3 rows x 2 times");
+        let rows: Vec<usize> = ["<th>yours</th>", "<th>expected</th>", "<th>difference</th>"]
+            .iter()
+            .map(|r| strip.find(r).unwrap())
+            .collect();
+        assert!(rows.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(html.matches("<img ").count(), 6, "images only in the strip");
+        assert_eq!(html.matches("href=\"#strip\"").count(), 2);
+    }
+
+    #[test]
     fn text_is_escaped_the_report_round_trips_and_nothing_is_fetched() {
         let evil = "</script><script>alert('x')</script>\u{1b}[31m & <img src=x>";
         let p = page(evil);
