@@ -1,7 +1,8 @@
 //! The student's page (`check --page`, `watch --page`, `watch --serve`) in a real headless
 //! Chromium: it loads with a clean console, every image decodes, each image sits where the
 //! report says (the screenshot's pixels there are the image's), and the page is the JSON
-//! report rendered a second time. One grading per fixture.
+//! report rendered a second time. One grading per fixture (the ex5 solution's is
+//! `course::every_solution_scores_full_marks`'s).
 
 use crate::browser;
 use crate::support::{harness, materialise, root, Run};
@@ -22,6 +23,12 @@ fn check_page(args: &[&str]) -> (Run, GradeReport, PathBuf, String) {
     all.extend_from_slice(args);
     all.extend_from_slice(&["--format", "json", "--page", "-q"]);
     let run = harness(&all);
+    let (report, path, html) = page_of(&run);
+    (run, report, path, html)
+}
+
+/// The JSON report of a `check --format json --page` run, the page's path and its text.
+fn page_of(run: &Run) -> (GradeReport, PathBuf, String) {
     let json: GradeReport = serde_json::from_value(run.json()).expect("a report");
     let stderr = String::from_utf8_lossy(&run.output.stderr).into_owned();
     let path = stderr
@@ -34,7 +41,7 @@ fn check_page(args: &[&str]) -> (Run, GradeReport, PathBuf, String) {
         path.display()
     );
     let html = std::fs::read_to_string(&path).unwrap();
-    (run, json, path, html)
+    (json, path, html)
 }
 
 /// The page is the JSON report rendered again: the report embedded in it is the same object.
@@ -67,8 +74,9 @@ fn assert_same_report(json: &GradeReport, html: &str) {
     assert!(!html.contains("src=\"file:"));
 }
 
-/// Chromium on `url` with the fixed window: the DOM after load and a screenshot.
-fn open(url: &str, name: &str) -> (String, Vec<String>, RgbaImage) {
+/// Chromium on `url` with the fixed window: the DOM after load and, when asked, a screenshot
+/// (a second browser run; a 1x1 placeholder otherwise).
+fn open(url: &str, name: &str, screenshot: bool) -> (String, Vec<String>, RgbaImage) {
     let profile =
         std::env::temp_dir().join(format!("shader-kata-page-{}-{name}", std::process::id()));
     let shot = profile.with_extension("png");
@@ -99,8 +107,12 @@ fn open(url: &str, name: &str) -> (String, Vec<String>, RgbaImage) {
         output
     };
     let dom = chromium(&["--dump-dom".to_string()]);
-    chromium(&[format!("--screenshot={}", shot.display())]);
-    let image = image::open(&shot).expect("a screenshot").to_rgba8();
+    let image = if screenshot {
+        chromium(&[format!("--screenshot={}", shot.display())]);
+        image::open(&shot).expect("a screenshot").to_rgba8()
+    } else {
+        RgbaImage::new(1, 1)
+    };
     let _ = std::fs::remove_dir_all(&profile);
     let _ = std::fs::remove_file(&shot);
     let console = String::from_utf8_lossy(&dom.stderr)
@@ -197,7 +209,7 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
     assert!(section.contains("hint: "));
     assert!(section.contains("<code>channels_swapped</code>"));
     let url = format!("file://{}", path.display());
-    let (dom, console, shot) = open(&url, "ex2");
+    let (dom, console, shot) = open(&url, "ex2", true);
     assert_loaded(&dom, &console, &html, &report);
     assert_not_blank(&shot);
     // Each image where the report's artifacts say: yours and the expected one.
@@ -222,10 +234,11 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
         .any(|m| m.0 == "triangle" && m.1 == "difference"));
 }
 
-#[test]
-fn a_passed_ex5_page_shows_every_particle_scene_with_nothing_marked() {
-    let (run, report, path, html) = check_page(&["ex5", "--solution"]);
-    assert_eq!(run.code(), 0, "{}", run.explain());
+/// The page of the passing ex5 solution shows every particle scene with nothing marked. Called
+/// from `course::every_solution_scores_full_marks` on its `check ex5 --solution --page` run, so
+/// the solution is graded once for both.
+pub fn assert_passed_ex5_page(run: &Run) {
+    let (report, path, html) = page_of(run);
     assert_same_report(&report, &html);
     let scenes: Vec<&str> = report
         .checks
@@ -250,7 +263,7 @@ fn a_passed_ex5_page_shows_every_particle_scene_with_nothing_marked() {
         scenes.len()
     );
     assert!(html.contains(" of 10000 particles out of tolerance"));
-    let (dom, console, shot) = open(&format!("file://{}", path.display()), "ex5");
+    let (dom, console, shot) = open(&format!("file://{}", path.display()), "ex5", true);
     assert_loaded(&dom, &console, &html, &report);
     assert_not_blank(&shot);
     assert_eq!(
@@ -372,7 +385,7 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
         (url.clone(), "served"),
         (format!("file://{}", page.display()), "file"),
     ] {
-        let (dom, console, _) = open(&where_, name);
+        let (dom, console, _) = open(&where_, name, false);
         assert!(console.is_empty(), "{name}: {console:#?}");
         assert!(dom.contains(harness::page::html::OK_MARKER), "{name}");
         assert!(
@@ -386,7 +399,7 @@ fn watch_serves_a_live_page_on_loopback_and_nothing_else() {
         format!("kataStatus({{\"generation\":\"\",\"grading\":true,\"page\":\"{file}\"}});\n"),
     )
     .unwrap();
-    let (dom, _, _) = open(&url, "grading");
+    let (dom, _, _) = open(&url, "grading", false);
     assert!(dom.contains("grading…"), "{dom}");
     drop(child);
     let _ = std::fs::remove_dir_all(&dir);
