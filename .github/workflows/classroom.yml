@@ -1,5 +1,10 @@
 # GitHub Classroom autograding for a student's copy of this course. Each push grades every
 # exercise offscreen on lavapipe and reports per-check points to Classroom.
+#
+# The student's repository is the student edition (`harness publish student`): it has no
+# solutions/, so this workflow grades the public scenes only. Hidden variants are rendered from
+# the solutions, and run only where they are: the Gradescope autograder (`harness publish
+# gradescope`) or the instructor's batch grading (docs/grade-class.yml).
 name: Autograding
 
 on:
@@ -27,8 +32,6 @@ jobs:
         run: sudo apt-get update && sudo apt-get install -y mesa-vulkan-drivers
       - name: Grade
         id: kata
-        env:
-          KATA_HIDDEN_SEED: ${{ secrets.KATA_HIDDEN_SEED }}
         run: bash .github/classroom/grade.sh
       - name: Report to Classroom
         uses: classroom-resources/autograding-grading-reporter@v1

@@ -134,6 +134,14 @@ fn render_solution(
     scenes: &[SceneSpec],
     options: &CheckOptions,
 ) -> anyhow::Result<Vec<RgbaImage>> {
+    if !workspace.solutions().join(&exercise.id).is_dir() {
+        bail!(
+            "hidden variants are graded by the instructor's autograder: this copy of the course \
+             has no solutions/{} to render them from (grade without --hidden-seed or \
+             KATA_HIDDEN_SEED here)",
+            exercise.id
+        );
+    }
     let solution = Submission::at(workspace, &workspace.solutions().join(&exercise.id));
     let (files, missing) = solution.read(exercise);
     if let Some(d) = missing.first() {

@@ -212,6 +212,26 @@ enum Command {
         #[command(flatten)]
         render: RenderArgs,
     },
+    /// Write an edition of the course: `publish student OUT` (a repository for students, without
+    /// solutions) or `publish gradescope OUT.zip` (a Gradescope autograder, with them).
+    Publish {
+        #[command(subcommand)]
+        edition: commands::publish::PublishCommand,
+    },
+    /// Grade every exercise found in a submission folder (`exercises/EX` or `EX`) as one report:
+    /// what the Gradescope autograder's run_autograder runs.
+    Autograde {
+        /// The submission folder (Gradescope's /autograder/submission).
+        submission: PathBuf,
+        /// The autograder's settings (hidden seed, exercises), as `publish gradescope` writes.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "gradescope")]
+        format: Format,
+        #[command(flatten)]
+        render: RenderArgs,
+    },
     /// Print the grader's SSIM between two images.
     Compare {
         /// First image (PNG).
@@ -233,6 +253,9 @@ enum DevCommand {
         /// Only the checks that read files (no builds, no renders).
         #[arg(long)]
         no_grading: bool,
+        /// Leave out the student edition's group (publish, cargo check, grade a stub there).
+        #[arg(long)]
+        no_edition: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -333,9 +356,11 @@ fn run() -> ExitCode {
             render,
         } => commands::diff::run(&exercise, submission.as_deref(), &render.options()),
         Command::Dev { command } => match command {
-            DevCommand::Check { no_grading, render } => {
-                commands::dev::run_check(&render.options(), !no_grading)
-            }
+            DevCommand::Check {
+                no_grading,
+                no_edition,
+                render,
+            } => commands::dev::run_check(&render.options(), !no_grading, !no_edition),
             DevCommand::Mark { exercises, yes } => commands::dev::mark::run(&exercises, yes),
         },
         Command::Hint { exercise, reset } => commands::hint::run(&exercise, reset),
@@ -354,6 +379,18 @@ fn run() -> ExitCode {
             interval: Duration::from_millis(interval_ms),
             check: render.options(),
         }),
+        Command::Publish { edition } => commands::publish::run(&edition),
+        Command::Autograde {
+            submission,
+            config,
+            format,
+            render,
+        } => commands::publish::autograde::run(
+            &submission,
+            config.as_deref(),
+            format,
+            &render.options(),
+        ),
         Command::Compare { a, b, format } => commands::compare::run(&a, &b, format),
         Command::Grade {
             exercise,

@@ -57,8 +57,9 @@ struct Group {
 }
 
 /// Runs `dev check`; `grading` false leaves out the slow part (building and running every stub
-/// and solution), for a quick look while editing.
-pub fn run_check(options: &CheckOptions, grading: bool) -> ExitCode {
+/// and solution), for a quick look while editing; `edition` false leaves out the student
+/// edition's group (`commands::publish::edition_check`).
+pub fn run_check(options: &CheckOptions, grading: bool, edition: bool) -> ExitCode {
     let style = Style::detect();
     let started = Instant::now();
     let workspace = Workspace::locate();
@@ -72,6 +73,20 @@ pub fn run_check(options: &CheckOptions, grading: bool) -> ExitCode {
             Ok(more) => groups.extend(more),
             Err(e) => return harness_failure(&e, Format::Text),
         }
+    }
+    if grading && edition {
+        let first = course.exercises.first().map_or("ex1", |e| e.id.as_str());
+        let outcome = crate::commands::publish::edition_check::run(
+            &workspace,
+            first,
+            &options.adapter.to_string(),
+            options.quiet,
+        );
+        groups.push(Group {
+            title: crate::commands::publish::edition_check::TITLE.into(),
+            findings: outcome.findings,
+            notes: outcome.notes,
+        });
     }
     let mut problems = 0;
     println!(
