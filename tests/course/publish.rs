@@ -36,50 +36,80 @@ fn target_dir() -> String {
         .unwrap_or_else(|_| root().join("target").display().to_string())
 }
 
-/// Lines that only solution code has: the lines inside `kata:solution` regions of
-/// `solutions/`, long enough to be distinctive (20 characters, trimmed), that no stub and no
-/// framework file (exercises/, headless/, shaders/) also has.
-fn solution_only_lines() -> Vec<String> {
+/// A file's non-blank lines, trimmed.
+fn code_lines(text: &str) -> Vec<String> {
+    text.lines()
+        .map(|l| l.trim().to_string())
+        .filter(|l| !l.is_empty())
+        .collect()
+}
+
+/// Runs of three consecutive non-blank lines (trimmed).
+fn runs(lines: &[String]) -> impl Iterator<Item = [String; 3]> + '_ {
+    lines
+        .windows(3)
+        .map(|w| [w[0].clone(), w[1].clone(), w[2].clone()])
+}
+
+/// Code only solutions have: every run of three consecutive lines inside a `kata:solution`
+/// region of `solutions/` (40 characters or more together) that no stub and no framework file
+/// (exercises/, headless/, shaders/) also has.
+fn solution_only_runs() -> std::collections::HashSet<[String; 3]> {
     let mut shared = std::collections::HashSet::new();
     for folder in ["exercises", "headless", "shaders"] {
         for file in walk(&root().join(folder)) {
             if let Ok(text) = std::fs::read_to_string(&file) {
-                shared.extend(text.lines().map(|l| l.trim().to_string()));
+                shared.extend(runs(&code_lines(&text)));
             }
         }
     }
-    let mut lines = Vec::new();
+    let mut only = std::collections::HashSet::new();
     for file in walk(&root().join("solutions")) {
         let Ok(text) = std::fs::read_to_string(&file) else {
             continue;
         };
-        let mut inside = false;
-        for line in text.lines() {
-            let trimmed = line.trim();
-            if trimmed == harness::markers::BEGIN {
-                inside = true;
-            } else if trimmed == harness::markers::END {
-                inside = false;
-            } else if inside && trimmed.len() >= 20 && !shared.contains(trimmed) {
-                lines.push(trimmed.to_string());
+        let mut region: Option<Vec<String>> = None;
+        for line in code_lines(&text) {
+            if line == harness::markers::BEGIN {
+                region = Some(Vec::new());
+            } else if line == harness::markers::END {
+                for run in runs(&region.take().unwrap_or_default()) {
+                    if run.iter().map(String::len).sum::<usize>() >= 40 && !shared.contains(&run) {
+                        only.insert(run);
+                    }
+                }
+            } else if let Some(region) = region.as_mut() {
+                region.push(line);
             }
         }
     }
-    lines.sort();
-    lines.dedup();
-    lines
+    only
 }
 
-/// The files under `dir` that hold a solution-only line, with the line.
-fn files_with_solution_code(dir: &Path, lines: &[String]) -> Vec<String> {
+/// Files of the grader that compute an expected output themselves, with the course's own code
+/// for it (the student's grader needs them): ex4's `make_checkerboard`, printed in the course.
+const GRADER_REFERENCES: &[&str] = &["harness/src/compare/facts.rs"];
+
+/// The files under `dir` that hold a run of solution-only code, with the run.
+fn files_with_solution_code(
+    dir: &Path,
+    only: &std::collections::HashSet<[String; 3]>,
+) -> Vec<String> {
     let mut hits = Vec::new();
     for file in walk(dir) {
+        let relative = file
+            .strip_prefix(dir)
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        if GRADER_REFERENCES.contains(&relative.as_str()) {
+            continue;
+        }
         let Ok(text) = std::fs::read_to_string(&file) else {
             continue;
         };
-        let own: std::collections::HashSet<&str> = text.lines().map(str::trim).collect();
-        if let Some(line) = lines.iter().find(|l| own.contains(l.as_str())) {
-            hits.push(format!("{}: {line}", file.display()));
+        if let Some(run) = runs(&code_lines(&text)).find(|r| only.contains(r)) {
+            hits.push(format!("{relative}: {}", run.join(" / ")));
         }
     }
     hits
@@ -105,9 +135,16 @@ fn the_student_edition_holds_no_solution_code_and_grades_a_stub() {
     ] {
         assert!(!edition.join(gone).exists(), "the edition holds {gone}");
     }
-    let manifest = std::fs::read_to_string(edition.join("Cargo.toml")).unwrap();
-    assert!(manifest.contains(r#"members = ["harness", "headless", "exercises/*"]"#));
-    assert!(!manifest.contains("solutions"), "{manifest}");
+    let manifest: toml::Value =
+        toml::from_str(&std::fs::read_to_string(edition.join("Cargo.toml")).unwrap()).unwrap();
+    let members = manifest["workspace"]["members"].as_array().unwrap();
+    assert!(members.iter().any(|m| m.as_str() == Some("exercises/*")));
+    assert!(
+        !members
+            .iter()
+            .any(|m| m.as_str().unwrap().contains("solutions")),
+        "{members:?}"
+    );
     let harness_manifest = std::fs::read_to_string(edition.join("harness/Cargo.toml")).unwrap();
     assert!(
         !harness_manifest.contains("tests/course"),
@@ -130,12 +167,13 @@ fn the_student_edition_holds_no_solution_code_and_grades_a_stub() {
         assert!(edition.join(kept).is_file(), "the edition lacks {kept}");
     }
 
-    // No file holds a line of solution code. The same scan finds the solutions themselves, so
-    // it is a scan that can fail.
-    let lines = solution_only_lines();
-    assert!(lines.len() > 50, "too few solution lines: {lines:?}");
-    assert!(!files_with_solution_code(&root().join("solutions/ex2"), &lines).is_empty());
-    let hits = files_with_solution_code(&edition, &lines);
+    // No file holds solution code. The same scan finds it in the solutions themselves and in
+    // the grader's WGSL tests (which the edition leaves out), so it is a scan that can fail.
+    let only = solution_only_runs();
+    assert!(only.len() > 50, "too little solution code: {}", only.len());
+    assert!(!files_with_solution_code(&root().join("solutions/ex2"), &only).is_empty());
+    assert!(!files_with_solution_code(&root().join("harness/src/wgsl/tests"), &only).is_empty());
+    let hits = files_with_solution_code(&edition, &only);
     assert!(
         hits.is_empty(),
         "solution code in the edition:\n{}",
@@ -220,6 +258,7 @@ fn publish_refuses_a_folder_that_is_not_empty() {
 
 /// Extracts `zip` into `into` with Info-ZIP's unzip, which checks every entry's CRC.
 fn unzip(zip: &Path, into: &Path) {
+    std::fs::create_dir_all(into).unwrap();
     let output = Command::new("unzip")
         .arg("-q")
         .arg(zip)

@@ -90,6 +90,7 @@ pub struct EditionFile {
 /// Every file of `edition`, derived from the workspace at `root` by [`rules`], sorted by path.
 pub fn files(root: &Path, edition: Edition) -> anyhow::Result<Vec<EditionFile>> {
     let ignored = rules::root_ignores(root);
+    let test_only = rules::test_only_paths(root);
     let mut names: Vec<_> = std::fs::read_dir(root)?
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
@@ -98,7 +99,7 @@ pub fn files(root: &Path, edition: Edition) -> anyhow::Result<Vec<EditionFile>> 
     let mut out = Vec::new();
     for name in names {
         if rules::top_level(&name, &ignored, edition)? {
-            walk(root, &name, edition, &mut out)?;
+            walk(root, &name, edition, &test_only, &mut out)?;
         }
     }
     out.sort_by(|a, b| a.path.cmp(&b.path));
@@ -109,11 +110,12 @@ fn walk(
     root: &Path,
     relative: &str,
     edition: Edition,
+    test_only: &[String],
     out: &mut Vec<EditionFile>,
 ) -> anyhow::Result<()> {
     use anyhow::Context;
     use std::os::unix::fs::PermissionsExt;
-    if rules::excluded(relative, edition) {
+    if rules::excluded(relative, edition, test_only) {
         return Ok(());
     }
     let path = root.join(relative);
@@ -129,7 +131,7 @@ fn walk(
             .collect();
         names.sort();
         for name in names {
-            walk(root, &format!("{relative}/{name}"), edition, out)?;
+            walk(root, &format!("{relative}/{name}"), edition, test_only, out)?;
         }
         return Ok(());
     }

@@ -8,7 +8,8 @@
 //!    Entries git ignores at the root (`/target`, `/.kata-state.json`, … in `.gitignore`) and
 //!    `.git` are never taken.
 //! 2. **Exclusions** ([`EXCLUDED`]): paths inside a taken folder that an edition leaves out
-//!    (tests that read `solutions/`), and build output anywhere (`target/`, `*.snap.new`).
+//!    (tests that read `solutions/`); in the student edition the grader's test-only modules
+//!    and snapshots ([`test_only_paths`]); build output anywhere (`target/`, `*.snap.new`).
 //! 3. **Rewrites** ([`rewrite`]): files whose edition differs from the workspace's copy (the
 //!    workspace `Cargo.toml` without `solutions/*`, the lock without the solution packages,
 //!    the harness manifest without the course-wide test target, the README for students).
@@ -112,6 +113,59 @@ pub const EXCLUDED: &[(&str, Takes, &str)] = &[
     ("headless/tests", GRADESCOPE, "the framework's own tests"),
 ];
 
+/// The crate whose unit tests the student edition turns off (`[lib] test = false`, see
+/// [`rewrite`]): its test-only modules (`#[cfg(test)] mod NAME;`) and insta `snapshots/` are
+/// left out of that edition, as they embed solution code (the WGSL tests hold the solutions'
+/// shaders) and nothing there compiles them.
+pub const TESTS_OFF: &str = "harness/src";
+
+/// The files and folders of `#[cfg(test)] mod NAME;` modules and `snapshots/` folders under
+/// [`TESTS_OFF`], as `/`-separated workspace paths.
+pub fn test_only_paths(workspace_root: &Path) -> Vec<String> {
+    fn visit(root: &Path, relative: &str, out: &mut Vec<String>) {
+        let Ok(entries) = std::fs::read_dir(root.join(relative)) else {
+            return;
+        };
+        let mut entries: Vec<_> = entries.flatten().collect();
+        entries.sort_by_key(|e| e.file_name());
+        for entry in entries {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let path = format!("{relative}/{name}");
+            if entry.path().is_dir() {
+                if name == "snapshots" {
+                    out.push(path);
+                } else {
+                    visit(root, &path, out);
+                }
+            } else if let Some(stem) = name.strip_suffix(".rs") {
+                let text = std::fs::read_to_string(entry.path()).unwrap_or_default();
+                // Children of mod.rs, lib.rs, main.rs sit beside it; of foo.rs, in foo/.
+                let dir = if matches!(stem, "mod" | "lib" | "main") {
+                    relative.to_string()
+                } else {
+                    format!("{relative}/{stem}")
+                };
+                let mut lines = text.lines().map(str::trim);
+                while let Some(line) = lines.next() {
+                    if line == "#[cfg(test)]" {
+                        if let Some(module) = lines
+                            .next()
+                            .and_then(|l| l.strip_prefix("mod "))
+                            .and_then(|l| l.strip_suffix(';'))
+                        {
+                            out.push(format!("{dir}/{module}.rs"));
+                            out.push(format!("{dir}/{module}"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    visit(workspace_root, TESTS_OFF, &mut out);
+    out
+}
+
 /// File names never taken anywhere: build output and local state.
 pub fn is_build_output(name: &str) -> bool {
     name == "target" || name.ends_with(".snap.new") || name == ".kata-state.json"
@@ -141,15 +195,21 @@ pub fn top_level(name: &str, ignored: &[String], edition: Edition) -> anyhow::Re
     }
 }
 
-/// Whether `edition` leaves out `relative` (a `/`-separated workspace path).
-pub fn excluded(relative: &str, edition: Edition) -> bool {
-    EXCLUDED.iter().any(|(path, takes, _)| {
-        takes.by(edition)
-            && (relative == *path
-                || relative
-                    .strip_prefix(path)
-                    .is_some_and(|rest| rest.starts_with('/')))
-    })
+/// Whether `relative` is `path` or below it (both `/`-separated).
+fn at_or_below(relative: &str, path: &str) -> bool {
+    relative == path
+        || relative
+            .strip_prefix(path)
+            .is_some_and(|rest| rest.starts_with('/'))
+}
+
+/// Whether `edition` leaves out `relative` (a `/`-separated workspace path); `test_only` is
+/// [`test_only_paths`], which the student edition leaves out.
+pub fn excluded(relative: &str, edition: Edition, test_only: &[String]) -> bool {
+    EXCLUDED
+        .iter()
+        .any(|(path, takes, _)| takes.by(edition) && at_or_below(relative, path))
+        || (edition == Edition::Student && test_only.iter().any(|p| at_or_below(relative, p)))
 }
 
 /// The top-level names `.gitignore` ignores at the root (`/name` or `/name/` lines).
@@ -314,17 +374,54 @@ mod tests {
 
     #[test]
     fn exclusions_match_whole_path_components() {
-        assert!(excluded("harness/tests", Edition::Gradescope));
+        let none = &[];
+        assert!(excluded("harness/tests", Edition::Gradescope, none));
         assert!(excluded(
             "harness/tests/ssim_agreement.rs",
-            Edition::Gradescope
+            Edition::Gradescope,
+            none
         ));
-        assert!(!excluded("harness/tests_x", Edition::Gradescope));
+        assert!(!excluded("harness/tests_x", Edition::Gradescope, none));
         assert!(!excluded(
             "harness/tests/ssim_agreement.rs",
-            Edition::Student
+            Edition::Student,
+            none
         ));
-        assert!(excluded("headless/tests/post_chain.rs", Edition::Student));
+        assert!(excluded(
+            "headless/tests/post_chain.rs",
+            Edition::Student,
+            none
+        ));
+    }
+
+    #[test]
+    fn the_graders_test_only_modules_are_found() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let paths = test_only_paths(&root);
+        for expected in [
+            "harness/src/wgsl/tests",
+            "harness/src/interface/tests.rs",
+            "harness/src/gpu_errors/cases.rs",
+            "harness/src/render/test_reports.rs",
+            "harness/src/render/snapshots",
+        ] {
+            assert!(paths.iter().any(|p| p == expected), "{expected}: {paths:?}");
+        }
+        assert!(excluded(
+            "harness/src/wgsl/tests/mod.rs",
+            Edition::Student,
+            &paths
+        ));
+        assert!(!excluded(
+            "harness/src/wgsl/tests/mod.rs",
+            Edition::Gradescope,
+            &paths
+        ));
+        assert!(!excluded(
+            "harness/src/wgsl/mod.rs",
+            Edition::Student,
+            &paths
+        ));
     }
 
     #[test]
