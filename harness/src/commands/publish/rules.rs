@@ -308,7 +308,7 @@ pub fn rewrite(
                 relative,
                 "doctest = false\n",
                 "doctest = false\n# The grader's own unit tests read solutions/ and tests/fixtures/: \
-                 they are the instructor's.\ntest = false\n",
+                 they are the instructor's\n# (bench = false too: `--all-targets` would build them as benches).\ntest = false\nbench = false\n",
             )?;
             Some(text.trim_end().to_string().into_bytes()).map(|mut b| {
                 b.push(b'\n');
