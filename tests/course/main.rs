@@ -12,6 +12,7 @@ mod fixtures;
 mod hostile;
 mod page;
 mod plan;
+mod publish;
 mod snapshots;
 mod support;
 mod watch;
