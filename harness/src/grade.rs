@@ -861,7 +861,45 @@ pub fn grade_scenes(
             ));
         }
     }
-    Ok(checks)
+    Ok(said_once(checks))
+}
+
+/// One cause, said once: a failed check with the same kind, diagnosis and hints as an earlier
+/// one (ex5's wrong bounce axis fails every particle scene alike) keeps its own figures but
+/// points at the first for the explanation, instead of repeating it.
+fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
+    let mut first: Vec<(&'static str, String, Vec<String>, String)> = Vec::new();
+    for check in &mut checks {
+        let (Verdict::Fail, Some(code)) = (check.verdict, check.diagnosis.clone()) else {
+            continue;
+        };
+        if check.hints.is_empty() {
+            continue;
+        }
+        let kind = check.name.kind();
+        let scene = check.name.scene().unwrap_or_default().to_string();
+        match first
+            .iter()
+            .find(|(k, d, h, _)| *k == kind && *d == code && *h == check.hints)
+        {
+            Some((_, _, _, at)) => {
+                // The figures stay; the cause and the hints are above. A particle check's first
+                // sentence holds its figures and the rest the first bad particle, which says
+                // nothing new; an image check's whole message is about its own scene.
+                let figures = match (kind, check.message.find(". ")) {
+                    ("particles", Some(end)) => check.message[..=end].to_string(),
+                    _ => check.message.clone(),
+                };
+                check.message = format!(
+                    "{} The same mistake as scene {at} (`{code}`): see its explanation above.",
+                    figures.trim_end()
+                );
+                check.hints.clear();
+            }
+            None => first.push((kind, code, check.hints.clone(), scene)),
+        }
+    }
+    checks
 }
 
 /// A scene that wgpu refused while an `interface:` check failed: one line naming that check,
