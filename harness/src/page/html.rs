@@ -483,7 +483,7 @@ mod tests {
     fn an_animated_exercise_shows_its_times_as_one_strip_in_order() {
         let checks = ["t0", "t1"]
             .iter()
-            .map(|n| CheckResult::new(format!("scene:{n}"), format!("scene {n}"), 5.0).pass("ok"))
+            .map(|n| CheckResult::new(crate::check_id::CheckId::Scene(n.to_string()), format!("scene {n}"), 5.0).pass("ok"))
             .collect();
         let report = GradeReport::new(
             "ex3",
