@@ -228,7 +228,7 @@ pub fn check(
             timings.run_ms = rendered.duration.as_millis() as u64;
             adapter = rendered.adapter;
             let out_dir = workspace.kata().join("out").join(&key);
-            checks.extend(grade_scenes(
+            let mut graded = grade_scenes(
                 workspace,
                 references,
                 exercise,
@@ -236,20 +236,23 @@ pub fn check(
                 &rendered.images,
                 &expected,
                 &out_dir,
-            )?);
+            )?;
+            // Nothing drawn: the source tells a culled triangle from one at w = 0.
+            crate::compare::clues::refine(&mut graded, &files);
+            checks.extend(graded);
         }
         (_, shaders_ok) => {
             let reason = if !files_ok {
-                "Not run: files are missing."
+                "Not run: files are missing.".to_string()
             } else if !shaders_ok {
-                "Not run: fix the WGSL errors above first."
+                shader_block_reason(&checks)
             } else {
-                "Not run: the Rust code does not build."
+                "Not run: the Rust code does not build.".to_string()
             };
             for scene in &scenes {
-                checks.push(scene_check(scene).skip(reason));
+                checks.push(scene_check(scene).skip(reason.clone()));
                 if let Some(sim) = &scene.simulation {
-                    checks.push(crate::simulation::grade(scene, sim, None).skip(reason));
+                    checks.push(crate::simulation::grade(scene, sim, None).skip(reason.clone()));
                 }
             }
         }
@@ -318,7 +321,7 @@ pub fn shader_checks(
             0.0,
         );
         check = if errors == 0 {
-            check.pass("naga parsed and validated it.")
+            check.pass("No errors: it parses and its types check (naga, wgpu's WGSL compiler).")
         } else {
             all_ok = false;
             let first = &outcome.diagnostics[0];
@@ -411,6 +414,29 @@ pub fn shader_checks(
         }
     }
     all_ok
+}
+
+/// Why the scenes did not run when a shader check failed: the first failed shader check, named
+/// for what it is (a lint on valid WGSL is not "WGSL errors").
+fn shader_block_reason(checks: &[CheckResult]) -> String {
+    let failed = checks.iter().find(|c| {
+        !c.passed
+            && ["wgsl:", "entry-points:", "bounds:"]
+                .iter()
+                .any(|p| c.name.starts_with(p))
+    });
+    match failed.and_then(|c| c.name.split_once(':')) {
+        Some(("entry-points", file)) => format!(
+            "Not run: {file} lacks an entry point the course's Rust uses (above); add it first."
+        ),
+        Some(("bounds", file)) => format!(
+            "Not run: {file} is valid WGSL, but its compute entry point must return early past \
+             the array's end (above); without that guard the last workgroup would write out of \
+             bounds. Add the guard first."
+        ),
+        Some((_, file)) => format!("Not run: fix the WGSL errors in {file} above first."),
+        None => "Not run: fix the shader problems above first.".to_string(),
+    }
 }
 
 fn build_check(outcome: &BuildOutcome) -> CheckResult {
@@ -691,6 +717,21 @@ pub fn grade_scenes(
         .first()
         .and_then(|i| i.as_ref().ok())
         .map(|o| &o.image);
+    // Animated exercises: how fast the student's shape turns, from every scene of the first
+    // one's size, beside the reference's (compare/turn.rs).
+    let turning = exercise
+        .animated
+        .then(|| {
+            let same: Vec<(f32, &RgbaImage, &RgbaImage)> = scenes
+                .iter()
+                .zip(images)
+                .zip(expected)
+                .filter(|((s, _), _)| (s.width, s.height) == (scenes[0].width, scenes[0].height))
+                .filter_map(|((s, i), e)| i.as_ref().ok().map(|o| (s.time, &o.image, e)))
+                .collect();
+            crate::compare::turn::measure(&same)
+        })
+        .flatten();
     let mut checks = Vec::new();
     for (i, scene) in scenes.iter().enumerate() {
         let produced = match &images[i] {
@@ -742,6 +783,8 @@ pub fn grade_scenes(
                     variant: scene.variant.as_deref(),
                     animated: exercise.animated,
                     first_scene,
+                    turning,
+                    target: Some(exercise.target_format),
                 };
                 picture::grade(check, actual, &expected[i], &ctx)
             }
@@ -767,6 +810,8 @@ pub fn grade_scenes(
         };
         if !scene.chain.is_empty() && !check.passed {
             check = explain_chain(check, scene, &stages);
+        } else if !scene.chain.is_empty() {
+            check = explain_passing_chain(check, &stages);
         }
         checks.push(check);
         checks.extend(stages);
@@ -809,8 +854,8 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         .metrics
         .iter()
         .find(|m| m.name == "ssim")
-        .map(|m| format!("SSIM {:.4}", m.value))
-        .unwrap_or_else(|| "the SSIM".to_string());
+        .map(|m| format!("similarity {:.4}", m.value))
+        .unwrap_or_else(|| "the similarity".to_string());
     let needs = scene.min_ssim.unwrap_or(0.95);
     let failing: Vec<String> = stages
         .iter()
@@ -840,10 +885,33 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         )
     };
     let mut check = check.fail(format!(
-        "The final image of the chain {chain} differs from the reference: {score} over the drawn area, needs {needs}. {why}"
+        "The final image of the chain {chain} differs from the reference: {score}, needs {needs} (SSIM of the drawn area). {why}"
     ));
     check.hints = vec![hint];
     check.diagnosis = Some("chain_differs".to_string());
+    check
+}
+
+/// A chain whose final image passes while a pass of it fails on its own: say how both can be
+/// true, so the ✓ does not read as "the pass is fine".
+fn explain_passing_chain(mut check: CheckResult, stages: &[CheckResult]) -> CheckResult {
+    let failing: Vec<&str> = stages
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| c.name.rsplit(':').next().unwrap_or(&c.name))
+        .collect();
+    if failing.is_empty() {
+        return check;
+    }
+    let (list, verb) = match failing.as_slice() {
+        [one] => (one.to_string(), "fails"),
+        many => (many.join(", "), "fail"),
+    };
+    check.message.push_str(&format!(
+        " The final image passes although {list} {verb} on its own (below): the passes after \
+         it hide the difference in this scene (a blur spreads a small error out), but another \
+         scene or input would show it. Fix {list}: its own check is what costs points."
+    ));
     check
 }
 

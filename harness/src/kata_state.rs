@@ -25,6 +25,9 @@ pub struct KataState {
     pub current: Option<String>,
     /// Exercises that have passed under `watch`.
     pub passed: BTreeSet<String>,
+    /// For each passed exercise, the `progress::content_hash` of the files that passed: a
+    /// pass is remembered for those files only, and a changed folder is graded again.
+    pub passed_content: BTreeMap<String, String>,
     /// How many hints of each exercise have been shown.
     pub hints_shown: BTreeMap<String, usize>,
 }
@@ -46,6 +49,33 @@ impl KataState {
                 version: 1,
                 ..Default::default()
             })
+    }
+
+    /// Whether `id` passed with the files whose hash is `now` (a pass recorded without a hash,
+    /// by an older harness, is not trusted).
+    pub fn passes_now(&self, id: &str, now: Option<&str>) -> bool {
+        self.passed.contains(id)
+            && now.is_some()
+            && self.passed_content.get(id).map(String::as_str) == now
+    }
+
+    /// Whether `id` passed once but its files have changed since.
+    pub fn changed_since_pass(&self, id: &str, now: Option<&str>) -> bool {
+        self.passed.contains(id) && !self.passes_now(id, now)
+    }
+
+    /// Records the grading of `id` from files whose hash is `content`.
+    pub fn record(&mut self, id: &str, passed: bool, content: Option<String>) {
+        match (passed, content) {
+            (true, Some(hash)) => {
+                self.passed.insert(id.to_string());
+                self.passed_content.insert(id.to_string(), hash);
+            }
+            _ => {
+                self.passed.remove(id);
+                self.passed_content.remove(id);
+            }
+        }
     }
 
     /// Writes the state atomically.

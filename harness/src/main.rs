@@ -197,7 +197,7 @@ enum Command {
     Watch {
         /// Start at this exercise instead of where you left off.
         exercise: Option<String>,
-        /// Grade once (moving on past exercises that pass) and exit, without watching.
+        /// Grade the current exercise once and exit (saying which comes next if it passes).
         #[arg(long)]
         once: bool,
         /// Stop after this many gradings.

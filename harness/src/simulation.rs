@@ -57,7 +57,8 @@ pub fn grade(
     let mut check = CheckResult::new(
         format!("particles:{}", scene.name),
         format!(
-            "particles of scene {} ({} particles, {} steps, {})",
+            "{}particles of scene {} ({} particles, {} steps, {})",
+            if scene.bonus { "bonus: " } else { "" },
             scene.name,
             sim.particles,
             sim.steps,
@@ -90,14 +91,22 @@ pub fn grade(
     let mut states: Vec<(u32, Vec<Particle>)> = Vec::new();
     for step in sim.checkpoints() {
         let Some(bytes) = outputs.get(&format!("step{step}")) else {
-            return check.fail(format!(
-                "The particle buffer after step {step} did not come back."
-            ));
+            return check
+                .fail(format!(
+                    "The particle buffer after step {step} did not come back."
+                ))
+                .hint(
+                    "Return the buffer your compute pass writes from particle_buffer (created \
+                     with STORAGE | VERTEX usage), and make sure step returns normally.",
+                );
         };
         if bytes.len() % size != 0 {
             return check
                 .fail(format!("The particle buffer after step {step} has {} bytes, not a whole number of 16-byte particles.", bytes.len()))
-                .diagnose("wrong_count");
+                .diagnose("wrong_count")
+                .hint("Create the particle buffer from the `particles` that `new` receives \
+                       (bytemuck::cast_slice(particles)), 16 bytes per particle, and return \
+                       that buffer from particle_buffer.");
         }
         states.push((step, bytemuck::pod_collect_to_vec(bytes)));
     }
@@ -126,12 +135,51 @@ pub fn grade(
                 }
             ))
         }
-        Some(c) => failure(check, c),
+        Some(c) => failure(check, c, sim),
     }
 }
 
+/// The course's WGSL for each bonus effect, as the CPU reference computes it
+/// (`particles/effects.rs`), for a failure no cause explains.
+fn effect_formula(effect: &str) -> Option<&'static str> {
+    Some(match effect {
+        "gravity" => "gravity: `p.velocity.y = p.velocity.y - effects.gravity * delta_time;`",
+        "drag" => "drag: `p.velocity = p.velocity - p.velocity * (effects.drag * delta_time);`",
+        "attractor" => {
+            "attractor: `let to_attractor = effects.attractor - p.position; let distance = \
+             length(to_attractor); if effects.attractor_strength != 0.0 && distance > 0.0 { \
+             p.velocity = p.velocity + to_attractor / distance * (effects.attractor_strength * \
+             delta_time); }` (the pull has the same strength at every distance)"
+        }
+        _ => return None,
+    })
+}
+
+/// What to try when no known mistake explains a failure: the listed effects' formulas, in the
+/// order the reference applies them, and where their parameters are bound.
+fn next_step(sim: &SimulationSpec) -> String {
+    let formulas: Vec<&str> = sim
+        .effects
+        .iter()
+        .filter_map(|e| effect_formula(e))
+        .collect();
+    if formulas.is_empty() {
+        return "No common mistake matches: compare cs_main with the course's (section 15, step \
+                2) line by line, and run `cargo run -p harness -- diff ex5` to see which \
+                particles differ."
+            .to_string();
+    }
+    format!(
+        "No common mistake matches. The reference applies, before the position update and in \
+         this order, {}; the parameters are the uniform at @group(0) @binding(2), `struct \
+         Effects {{ gravity: f32, drag: f32, attractor: vec2<f32>, attractor_strength: f32 }}` \
+         (32 bytes: bytemuck::bytes_of(effects) in `new`).",
+        formulas.join("; ")
+    )
+}
+
 /// The feedback for a failing comparison: how many, the first bad particle, and the cause.
-fn failure(check: CheckResult, c: &Comparison) -> CheckResult {
+fn failure(check: CheckResult, c: &Comparison, sim: &SimulationSpec) -> CheckResult {
     let mut message = format!(
         "After step {} (from step {}): {} of {} particles are out of tolerance (at most {} may be).",
         c.to_step, c.from_step, c.out_of_tolerance, c.expected_count, c.allowed
@@ -152,14 +200,14 @@ fn failure(check: CheckResult, c: &Comparison) -> CheckResult {
         message.push_str(&format!(
             " The first is particle {}: expected position ({}, {}) velocity ({}, {}), got position ({}, {}) velocity ({}, {}).",
             bad.index,
-            bad.expected.position[0],
-            bad.expected.position[1],
-            bad.expected.velocity[0],
-            bad.expected.velocity[1],
-            bad.actual.position[0],
-            bad.actual.position[1],
-            bad.actual.velocity[0],
-            bad.actual.velocity[1],
+            float(bad.expected.position[0]),
+            float(bad.expected.position[1]),
+            float(bad.expected.velocity[0]),
+            float(bad.expected.velocity[1]),
+            float(bad.actual.position[0]),
+            float(bad.actual.position[1]),
+            float(bad.actual.velocity[0]),
+            float(bad.actual.velocity[1]),
         ));
     }
     for v in &c.violations {
@@ -170,14 +218,34 @@ fn failure(check: CheckResult, c: &Comparison) -> CheckResult {
     }
     let mut check = check.fail(message);
     if let Some(cause) = c.causes.first() {
+        let sentence = |text: String| {
+            if text.ends_with('?') {
+                text
+            } else {
+                format!("{text}.")
+            }
+        };
         check = check
             .diagnose(cause_code(cause))
-            .hint(format!("Likely cause: {cause}."));
+            .hint(sentence(format!("Likely cause: {cause}")));
         for other in c.causes.iter().skip(1) {
-            check = check.hint(format!("Also possible: {other}."));
+            check = check.hint(sentence(format!("Also possible: {other}")));
         }
+    } else {
+        check = check.hint(next_step(sim));
     }
     check
+}
+
+/// A value as feedback prints it: the shortest text that reads back as the same f32, in
+/// e-notation when it is tiny or huge (a subnormal is `1e-40`, not forty zeros).
+pub fn float(value: f32) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-4..1e7).contains(&magnitude) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
 }
 
 /// The diagnosis code of a cause, as reports and fixtures name it.
@@ -202,5 +270,21 @@ fn cause_code(cause: &crate::particles::causes::Cause) -> &'static str {
         Cause::NegatesBoth { .. } => "bounce_negates_both",
         Cause::NegatedWithoutWall { .. } => "bounce_without_wall",
         Cause::EffectMissing { .. } => "effect_missing",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::float;
+
+    #[test]
+    fn tiny_and_huge_values_are_printed_in_e_notation() {
+        assert_eq!(float(1e-40), "1e-40");
+        assert_eq!(float(-3.5e-7), "-3.5e-7");
+        assert_eq!(float(2.5e9), "2.5e9");
+        assert_eq!(float(0.25), "0.25");
+        assert_eq!(float(-1.0), "-1");
+        assert_eq!(float(0.0), "0");
+        assert_eq!(float(f32::NAN), "NaN");
     }
 }

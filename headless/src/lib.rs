@@ -3,7 +3,9 @@
 //!
 //! A student implements [`Exercise`] (build pipelines in `new`, record a frame in `render`) and
 //! calls [`run`] from `main`. Under the grader, `run` follows the request the harness wrote (see
-//! [`protocol`]); run by hand (`cargo run -p ex2`), it renders a preview PNG.
+//! [`protocol`]); run by hand (`cargo run -p ex2`), it renders nothing and says to grade it
+//! with `cargo run -p harness -- check ex2`, whose images (`target/kata/out/EX/`) are the
+//! preview.
 
 pub mod gpu;
 pub mod particles;

@@ -1,5 +1,6 @@
-//! `hint` and `watch` through the real binary: hint levels kept in the state file, watch moving
-//! on past a passing exercise, and re-grading when a file is saved.
+//! `hint`, `watch` and `list` through the real binary: hint levels kept in the state file, watch
+//! grading the current exercise, re-grading when a file is saved, and a remembered pass trusted
+//! only while the files are the ones that passed.
 
 use crate::support::{copy_tree, harness_with_env, root};
 use std::io::{BufRead, BufReader};
@@ -57,34 +58,188 @@ fn hints_come_one_level_at_a_time_and_reset() {
 }
 
 #[test]
-fn watch_once_moves_past_a_passing_exercise_and_remembers_where_it_stopped() {
+fn watch_once_grades_the_current_exercise_only_and_remembers_where_it_stopped() {
     let dir = scratch("once");
     let state = dir.join("state.json");
     copy_exercise(&root().join("solutions/ex1"), &dir, "ex1");
     copy_exercise(&root().join("exercises/ex2"), &dir, "ex2");
     let before = std::fs::read(dir.join("ex2/src/main.rs")).unwrap();
-    let run = harness_with_env(
-        &[
-            "watch",
-            "--once",
-            "-q",
-            "--exercises-dir",
-            dir.to_str().unwrap(),
-        ],
-        &[("KATA_STATE", state.to_str().unwrap())],
-    );
-    assert_eq!(run.code(), 1, "ex2 is a stub: {}", run.explain());
+    let args = [
+        "watch",
+        "--once",
+        "-q",
+        "--exercises-dir",
+        dir.to_str().unwrap(),
+    ];
+    let env = [("KATA_STATE", state.to_str().unwrap())];
+    let run = harness_with_env(&args, &env);
+    assert_eq!(run.code(), 0, "ex1 passes: {}", run.explain());
     let out = run.stdout();
-    assert!(out.contains("ex1 passes: on to ex2."), "{}", run.explain());
+    assert!(out.contains("ex1 passes. Next: ex2"), "{}", run.explain());
     assert!(
-        out.contains("TODO"),
-        "the stub's feedback is shown: {}",
+        !out.contains("ex2 Draw"),
+        "--once grades one exercise: {}",
         run.explain()
     );
     let saved: serde_json::Value = serde_json::from_slice(&std::fs::read(&state).unwrap()).unwrap();
     assert_eq!(saved["current"], "ex2");
     assert_eq!(saved["passed"], serde_json::json!(["ex1"]));
+    // The next `--once` takes up where the last stopped: the stub of ex2.
+    let run = harness_with_env(&args, &env);
+    assert_eq!(run.code(), 1, "ex2 is a stub: {}", run.explain());
+    assert!(
+        run.stdout().contains("TODO"),
+        "the stub's feedback is shown: {}",
+        run.explain()
+    );
     assert_eq!(std::fs::read(dir.join("ex2/src/main.rs")).unwrap(), before);
+}
+
+/// Every exercise of the course copied from the solutions into `dir`, and the content hash of
+/// each as `watch` and `list` compute it.
+fn every_solution(dir: &Path) -> Vec<(String, String)> {
+    let course = harness::course::Course::load().unwrap();
+    course
+        .exercises
+        .iter()
+        .map(|e| {
+            copy_exercise(&root().join("solutions").join(&e.id), dir, &e.id);
+            let hash = harness::progress::content_hash(&dir.join(&e.id), e).unwrap();
+            (e.id.clone(), hash)
+        })
+        .collect()
+}
+
+/// ex3's solution turned the wrong way round (as the fixture `ex3/wrong_direction`).
+fn break_ex3(dir: &Path) {
+    let shader = dir.join("ex3/shader.wgsl");
+    let text = std::fs::read_to_string(&shader).unwrap();
+    let broken = text.replace(
+        "in.position.x * cos_a - in.position.y * sin_a,",
+        "in.position.x * cos_a + in.position.y * sin_a,",
+    );
+    assert_ne!(broken, text, "the ex3 solution changed: update break_ex3");
+    std::fs::write(&shader, broken).unwrap();
+}
+
+#[test]
+fn watch_once_regrades_an_exercise_changed_since_it_passed() {
+    let dir = scratch("changed");
+    let state = dir.join("state.json");
+    let hashes = every_solution(&dir);
+    let remembered = serde_json::json!({
+        "version": 1,
+        "current": null,
+        "passed": hashes.iter().map(|(id, _)| id).collect::<Vec<_>>(),
+        "passed_content": hashes.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
+    });
+    std::fs::write(&state, serde_json::to_vec(&remembered).unwrap()).unwrap();
+    let args = [
+        "watch",
+        "--once",
+        "-q",
+        "--exercises-dir",
+        dir.to_str().unwrap(),
+    ];
+    let env = [("KATA_STATE", state.to_str().unwrap())];
+    let run = harness_with_env(&args, &env);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert!(
+        run.stdout().contains("Every exercise passes"),
+        "{}",
+        run.explain()
+    );
+
+    break_ex3(&dir);
+    let run = harness_with_env(&args, &env);
+    let out = run.stdout();
+    assert_eq!(run.code(), 1, "the broken ex3 fails: {}", run.explain());
+    assert!(
+        !out.contains("Every exercise passes"),
+        "a remembered pass is not trusted over the files: {}",
+        run.explain()
+    );
+    assert!(
+        out.contains("ex3 changed since it passed: grading it again."),
+        "{}",
+        run.explain()
+    );
+    assert!(
+        out.contains("ex3 Animate"),
+        "ex3 is graded: {}",
+        run.explain()
+    );
+    let graded = out.lines().filter(|l| l.starts_with("ex")).count();
+    assert_eq!(
+        graded, 2,
+        "one exercise graded (its note and its report): {out}"
+    );
+    let saved: serde_json::Value = serde_json::from_slice(&std::fs::read(&state).unwrap()).unwrap();
+    assert_eq!(saved["current"], "ex3");
+    assert!(
+        !saved["passed"].as_array().unwrap().contains(&"ex3".into()),
+        "{saved:#}"
+    );
+}
+
+#[test]
+fn list_shows_an_exercise_changed_since_it_passed_as_changed() {
+    // A scratch workspace: `list` reads only the course (compiled in), exercises/ and the
+    // progress file under target/kata/.
+    let workspace = scratch("list");
+    let exercises = workspace.join("exercises");
+    std::fs::create_dir_all(&exercises).unwrap();
+    let hashes = every_solution(&exercises);
+    let progress: std::collections::BTreeMap<_, _> = hashes
+        .iter()
+        .map(|(id, hash)| {
+            let status = serde_json::json!({
+                "passed": true, "score": 10.0, "max_score": 10.0, "content": hash,
+            });
+            (id.clone(), status)
+        })
+        .collect();
+    let kata = workspace.join("target/kata");
+    std::fs::create_dir_all(&kata).unwrap();
+    std::fs::write(
+        kata.join("progress.json"),
+        serde_json::to_vec(&serde_json::json!({ "exercises": progress })).unwrap(),
+    )
+    .unwrap();
+    let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
+    let line = |out: &str, id: &str| {
+        out.lines()
+            .find(|l| l.starts_with(&format!("{id} ")))
+            .unwrap_or_else(|| panic!("no line for {id}:\n{out}"))
+            .to_string()
+    };
+    let run = harness_with_env(&["list"], &env);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert!(
+        line(&run.stdout(), "ex3").ends_with("passed"),
+        "{}",
+        run.explain()
+    );
+    assert!(
+        run.stdout().contains("Every exercise passes"),
+        "{}",
+        run.explain()
+    );
+
+    break_ex3(&exercises);
+    let run = harness_with_env(&["list"], &env);
+    let out = run.stdout();
+    assert!(
+        line(&out, "ex3").ends_with("changed since it passed: run check"),
+        "{}",
+        run.explain()
+    );
+    assert!(line(&out, "ex2").ends_with("passed"), "{}", run.explain());
+    assert!(
+        out.contains("Next: cargo run -p harness -- check ex3"),
+        "{}",
+        run.explain()
+    );
 }
 
 #[test]

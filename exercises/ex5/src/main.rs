@@ -24,6 +24,8 @@ impl Simulation for Particles {
         // cs_main) with a bind group (binding 0: particles, binding 1: delta_time), and the
         // render pipeline (render.wgsl; PointList; one vertex buffer of stride 16 with a
         // Float32x2 position at offset 0; `target.format`) (course section 15, steps 3-5).
+        // Bonus scenes: `effects` holds their parameters; bind a 32-byte UNIFORM buffer of
+        // bytemuck::bytes_of(effects) at binding 2 (see compute.wgsl for the struct).
         let _ = (gpu, target, particles);
         todo!("ex5: create the buffers and pipelines (course section 15, steps 3-5)")
     }

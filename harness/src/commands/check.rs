@@ -59,9 +59,11 @@ fn check_all(
             Source::Folder(dir) => dir.clone(),
         };
         let submission = Submission::at(&workspace, &dir);
+        // Hashed before grading: a save during the grading makes the status stale, not wrong.
+        let content = crate::progress::content_hash(&dir, exercise);
         let report = grade::check(&workspace, exercise, &submission, &references, options)?;
         if matches!(source, Source::Exercise) {
-            Progress::record(&workspace.kata(), &report);
+            Progress::record(&workspace.kata(), &report, content);
         }
         reports.push(report);
     }

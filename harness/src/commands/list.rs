@@ -1,8 +1,10 @@
-//! `list`: every exercise in course order, with its status from the progress file.
+//! `list`: every exercise in course order, with its status from the progress file. A status is
+//! shown only while the exercise's files are the ones it was graded from (their content hash);
+//! an exercise changed since is shown as changed, never as passed.
 
 use super::{harness_failure, PASSED};
 use crate::course::Course;
-use crate::progress::Progress;
+use crate::progress::{content_hash, Progress};
 use crate::render::style::Style;
 use crate::render::text::fmt_points;
 use crate::render::Format;
@@ -20,16 +22,21 @@ pub fn run() -> ExitCode {
     let style = Style::detect();
     let mut next = None;
     for ex in &course.exercises {
-        let status = match progress.exercises.get(&ex.id) {
-            Some(s) if s.passed => style.good("passed"),
-            Some(s) => style.bad(&format!(
+        let now = content_hash(&workspace.exercises().join(&ex.id), ex);
+        let recorded = progress.exercises.get(&ex.id);
+        let current = recorded.filter(|s| s.is_current(now.as_deref()));
+        let status = match (recorded, current) {
+            (_, Some(s)) if s.passed => style.good("passed"),
+            (_, Some(s)) => style.bad(&format!(
                 "not passed ({}/{})",
                 fmt_points(s.score),
                 fmt_points(s.max_score)
             )),
-            None => style.dim("not checked"),
+            (Some(s), None) if s.passed => style.dim("changed since it passed: run check"),
+            (Some(_), None) => style.dim("changed since its last check: run check"),
+            (None, _) => style.dim("not checked"),
         };
-        if next.is_none() && !progress.exercises.get(&ex.id).is_some_and(|s| s.passed) {
+        if next.is_none() && !current.is_some_and(|s| s.passed) {
             next = Some(ex.id.clone());
         }
         println!(

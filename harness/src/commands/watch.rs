@@ -10,7 +10,7 @@ use super::{harness_failure, NOT_PASSED, PASSED};
 use crate::course::{Course, ExerciseSpec};
 use crate::grade::{self, CheckOptions};
 use crate::kata_state::KataState;
-use crate::progress::Progress;
+use crate::progress::{content_hash, Progress};
 use crate::reference::References;
 use crate::render::{self, style::Style, Format};
 use crate::submission::Submission;
@@ -66,16 +66,19 @@ fn snapshot(dir: &Path) -> Snapshot {
     out
 }
 
-/// The first exercise at or after `from` in course order that has not passed.
+/// The first exercise at or after `from` in course order that has not passed with the files it
+/// has now (a remembered pass counts only while the folder's content hash is the one that
+/// passed).
 fn next_unpassed<'a>(
     course: &'a Course,
     state: &KataState,
+    dir_of_all: &Path,
     from: usize,
 ) -> Option<&'a ExerciseSpec> {
     course.exercises[from..]
         .iter()
         .chain(&course.exercises[..from])
-        .find(|e| !state.passed.contains(&e.id))
+        .find(|e| !state.passes_now(&e.id, content_hash(&dir_of_all.join(&e.id), e).as_deref()))
 }
 
 /// Runs `watch`.
@@ -101,7 +104,7 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
 
     let mut current = match options.exercise.as_deref().or(state.current.as_deref()) {
         Some(id) => course.exercise(id)?,
-        None => match next_unpassed(&course, &state, 0) {
+        None => match next_unpassed(&course, &state, &dir_of_all, 0) {
             Some(e) => e,
             None => {
                 println!("Every exercise passes. Well done.");
@@ -116,7 +119,8 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
     };
     let mut rounds = 0usize;
     loop {
-        // One round: grade, and while the exercise passes, move on and grade the next.
+        // One round: grade, and while the exercise passes, move on and grade the next
+        // (`--once`: grade the current exercise only, and say which comes next).
         let exit = loop {
             let dir = dir_of_all.join(&current.id);
             state.current = Some(current.id.clone());
@@ -124,6 +128,18 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
             if terminal {
                 // Clear the screen so each grading reads from the top, as rustlings does.
                 print!("\x1b[2J\x1b[H");
+            }
+            // Hashed before grading: a save during the grading makes the result stale, not
+            // wrongly trusted.
+            let content = content_hash(&dir, current);
+            if state.changed_since_pass(&current.id, content.as_deref()) {
+                println!(
+                    "{}",
+                    style.dim(&format!(
+                        "{} changed since it passed: grading it again.",
+                        current.id
+                    ))
+                );
             }
             let report = grade::check(
                 &workspace,
@@ -133,23 +149,33 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
                 &options.check,
             )?;
             if dir == workspace.exercises().join(&current.id) {
-                Progress::record(&workspace.kata(), &report);
+                Progress::record(&workspace.kata(), &report, content.clone());
             }
             print!(
                 "{}",
                 render::reports(Format::Text, std::slice::from_ref(&report), &style)
             );
+            state.record(&current.id, report.passed, content);
             if !report.passed {
-                state.passed.remove(&current.id);
                 break NOT_PASSED;
             }
-            state.passed.insert(current.id.clone());
             let index = course
                 .exercises
                 .iter()
                 .position(|e| e.id == current.id)
                 .unwrap_or(0);
-            match next_unpassed(&course, &state, index + 1) {
+            match next_unpassed(&course, &state, &dir_of_all, index + 1) {
+                Some(next) if options.once => {
+                    println!(
+                        "{}",
+                        style.good(&format!(
+                            "{} passes. Next: {} (`cargo run -p harness -- watch` grades it).",
+                            current.id, next.id
+                        ))
+                    );
+                    state.current = Some(next.id.clone());
+                    break PASSED;
+                }
                 Some(next) => {
                     println!(
                         "{}",

@@ -1,5 +1,6 @@
 //! Comparing a scene's output with its reference, and explaining what a failure means.
 
+pub mod clues;
 pub mod colour;
 pub mod diagnose;
 pub mod facts;
@@ -10,6 +11,7 @@ pub mod post;
 pub mod sdf;
 pub mod texture;
 pub mod tone;
+pub mod turn;
 
 use image::{Rgba, RgbaImage};
 

@@ -24,6 +24,19 @@ pub struct PictureContext<'a> {
     /// For animated exercises: the student's image of the first scene, when this is another
     /// scene at a different time, with that scene's name.
     pub first_scene: Option<(&'a str, &'a RgbaImage, &'a RgbaImage)>,
+    /// For animated exercises: how fast the student's shape turns beside the reference's,
+    /// measured over every scene (`turn.rs`), when it could be.
+    pub turning: Option<super::turn::Turning>,
+    /// The scene's target format, named where colours are quoted (they are the stored bytes).
+    pub target: Option<headless::protocol::TargetFormat>,
+}
+
+/// " (bytes of the Rgba8UnormSrgb target)", said after quoted colours.
+fn stored_in(target: Option<headless::protocol::TargetFormat>) -> String {
+    match target {
+        Some(format) => format!(" (bytes of the {format:?} target)"),
+        None => String::new(),
+    }
 }
 
 /// Radius by which the drawn region is grown: the SSIM window's, so that edges count.
@@ -83,20 +96,20 @@ pub fn grade(
             )
         });
         return check.pass(format!(
-            "Matches the reference: SSIM {s:.4} over the drawn area (needs {:.2}).{edge}",
+            "Matches the reference: similarity {s:.4}, needs {:.2} (SSIM of the drawn area).{edge}",
             ctx.min_ssim
         ));
     }
     let headline = if s >= ctx.min_ssim {
         format!(
-            "SSIM {s:.4} over the drawn area passes {:.2}, but the edge does not hold its \
-             quality.",
+            "Looks like the reference (similarity {s:.4}, needs {:.2}), but the edge does not \
+             hold its quality.",
             ctx.min_ssim
         )
     } else {
         format!(
-            "Differs from the reference: SSIM {s:.4} over the drawn area, needs {:.2} (red \
-             {:.3}, green {:.3}, blue {:.3}).",
+            "Differs from the reference: similarity {s:.4}, needs {:.2} (SSIM of the drawn area, \
+             lowest colour channel: red {:.3}, green {:.3}, blue {:.3}).",
             ctx.min_ssim, score.red, score.green, score.blue
         )
     };
@@ -147,8 +160,10 @@ fn explain(
         if super::close([first[0], first[1], first[2]], background, 2) {
             return check
                 .fail(format!(
-                    "{headline} Only the background {} was drawn: no triangle reached the target.",
-                    rgb(bg)
+                    "{headline} Only the background {}{} was drawn: no triangle reached the \
+                     target.",
+                    rgb(bg),
+                    stored_in(ctx.target)
                 ))
                 .diagnose("nothing_drawn")
                 .hint(
@@ -161,9 +176,10 @@ fn explain(
         return check
             .fail(format!(
                 "{headline} The whole target is one colour, {}, where the reference shows a \
-                 triangle on {}.",
+                 triangle on {}{}.",
                 rgb(first),
-                rgb(bg)
+                rgb(bg),
+                stored_in(ctx.target)
             ))
             .diagnose("uniform")
             .hint("Check the clear colour of the render pass and that the draw call runs.");
@@ -202,7 +218,9 @@ fn explain(
                 .diagnose("ignores_time")
                 .hint(
                     "Write frame.time into the uniform buffer every frame (queue.write_buffer), \
-                     bind the group with set_bind_group(0, ...), and use `time` in vs_main.",
+                     bind the group with set_bind_group(0, ...), and use `time` in vs_main. \
+                     Where the course writes start_time.elapsed().as_secs_f32(), use frame.time: \
+                     the grader chooses each scene's time, and your own clock never matches it.",
                 );
         }
     }
@@ -210,6 +228,17 @@ fn explain(
     if let Some((code, why, hint)) =
         super::geometry::diagnose(actual, expected, background, ctx.min_ssim)
             .or_else(|| super::tone::diagnose(actual, expected, background, ctx.min_ssim))
+    {
+        return check
+            .fail(format!("{headline} {why}"))
+            .diagnose(code)
+            .hint(hint);
+    }
+    // A shape that turns, at the wrong speed or the wrong way: say how fast.
+    if let Some((code, why, hint)) = ctx
+        .first_scene
+        .and(ctx.turning.as_ref())
+        .and_then(super::turn::diagnose)
     {
         return check
             .fail(format!("{headline} {why}"))

@@ -47,10 +47,48 @@ fn background(image: &RgbaImage, occupied: &[bool]) -> [u8; 3] {
         .unwrap_or([0, 0, 0])
 }
 
+/// What to try when pixels are lit where no particle is. The framework hands every scene a fresh
+/// target, so a missing clear leaves the background transparent (alpha 0), never old pixels:
+/// clearing is named only when the background shows it was not cleared.
+fn stray_hint(image: &RgbaImage, bg: [u8; 3]) -> String {
+    let uncleared = image
+        .pixels()
+        .any(|p| [p[0], p[1], p[2]] == bg && p[3] == 0);
+    let draw_once = "Draw only the particle buffer your compute pass writes (the one \
+                     particle_buffer returns), once, with PointList and vs_render writing \
+                     vec4f(position, 0.0, 1.0): a second draw (another buffer, or the particles \
+                     from before the last step), a shape of your own, or sprites larger than a \
+                     pixel light pixels where no particle is.";
+    if uncleared {
+        format!(
+            "Begin the render pass with LoadOp::Clear (the course clears to black). {draw_once}"
+        )
+    } else {
+        draw_once.to_string()
+    }
+}
+
 /// Grades the render of `particles` (the final state the submission's buffer held).
 pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> CheckResult {
     let (w, h) = image.dimensions();
-    let places: Vec<(u32, u32)> = particles.iter().filter_map(|p| pixel(p, w, h)).collect();
+    // Where a point may show: a particle within a pixel outside the walls (one the bounce did
+    // not clamp, or a start state outside) can still light the edge pixel, so it counts there;
+    // its absence is never graded (below), and its presence is no stray.
+    let (ex, ey) = (2.0 / w as f32, 2.0 / h as f32);
+    let places: Vec<(u32, u32)> = particles
+        .iter()
+        .filter(|p| p.position[0].abs() <= 1.0 + ex && p.position[1].abs() <= 1.0 + ey)
+        .filter_map(|p| {
+            let clamped = Particle {
+                position: [
+                    p.position[0].clamp(-1.0, 1.0),
+                    p.position[1].clamp(-1.0, 1.0),
+                ],
+                velocity: p.velocity,
+            };
+            pixel(&clamped, w, h)
+        })
+        .collect();
     // A point on the target's edge (a particle clamped to a wall) is drawn or clipped as the
     // rasteriser's tie rules decide: it may light its pixels, but only points at least a pixel
     // inside must show.
@@ -127,11 +165,66 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
                 (1.0 - REQUIRED) * 100.0
             ))
             .diagnose("stray_pixels")
-            .hint("Clear the target first, and draw only the particles (one point each).");
+            .hint(stray_hint(image, bg));
     }
     check.pass(format!(
         "{:.1}% of the particles show at their positions; {:.1}% of drawn pixels are particles.",
         shown_share * 100.0,
         clean_share * 100.0
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Rgba;
+
+    #[test]
+    fn stray_pixels_on_a_cleared_target_do_not_blame_the_clear() {
+        let particles: Vec<Particle> = (0..200)
+            .map(|i| Particle {
+                position: [-0.9 + 0.009 * i as f32, 0.0],
+                velocity: [0.0, 0.0],
+            })
+            .collect();
+        let (w, h) = (256, 256);
+        let mut image = RgbaImage::from_pixel(w, h, Rgba([0, 0, 0, 255]));
+        for p in &particles {
+            let (x, y) = pixel(p, w, h).unwrap();
+            image.put_pixel(x, y, Rgba([255, 255, 255, 255]));
+        }
+        // A second, stray shape: a block far from every particle.
+        for y in 10..30 {
+            for x in 10..30 {
+                image.put_pixel(x, y, Rgba([255, 255, 255, 255]));
+            }
+        }
+        let check = grade(
+            CheckResult::new("scene:bounce", "bounce", 1.0),
+            &image,
+            &particles,
+        );
+        assert_eq!(check.diagnosis.as_deref(), Some("stray_pixels"));
+        assert!(
+            !check.hints.iter().any(|h| h.contains("Clear")),
+            "{:?}",
+            check.hints
+        );
+        // Not cleared: the background is transparent black.
+        for p in image.pixels_mut() {
+            if p.0 == [0, 0, 0, 255] {
+                p.0 = [0, 0, 0, 0];
+            }
+        }
+        let check = grade(
+            CheckResult::new("scene:bounce", "bounce", 1.0),
+            &image,
+            &particles,
+        );
+        assert!(
+            check.hints[0].contains("LoadOp::Clear"),
+            "{:?}",
+            check.hints
+        );
+    }
 }

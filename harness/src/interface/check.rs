@@ -60,7 +60,7 @@ pub fn grade_check(
         .collect();
     let mut result = match errors.first() {
         None => result.pass(
-            "No mismatch between the shader's vertex inputs and bindings and the Rust's layouts (literal values only).",
+            "The shader's vertex inputs and bindings match the Rust's layouts (as far as the Rust writes them as literal values; computed ones are not checked).",
         ),
         Some(first) => {
             let at = first

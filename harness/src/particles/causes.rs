@@ -133,6 +133,12 @@ impl fmt::Display for Cause {
                     write!(f, ": is delta_time in seconds?")
                 }
             }
+            Cause::TailUntouched { from: 0, count } => write!(
+                f,
+                "none of the {count} particles moved: with fewer particles than the workgroup \
+                 size (64), a dispatch of count / 64 workgroups runs no workgroup at all; round \
+                 the workgroup count up, (count + 63) / 64"
+            ),
             Cause::TailUntouched { from, count } => write!(
                 f,
                 "the last {count} particles (from index {from}) never moved while the others \
@@ -188,11 +194,17 @@ impl fmt::Display for Cause {
             Cause::EffectMissing { effect } => write!(
                 f,
                 "the output matches the simulation without `{effect}`: the scene lists it, \
-                 the shader does not apply it (or reads its parameter from the wrong place)"
+                 the shader does not apply it (or reads its parameter from the wrong place: the \
+                 effects' parameters are the uniform at @group(0) @binding(2), written from \
+                 `new`'s `effects`)"
             ),
         }
     }
 }
+
+/// The course's workgroup size: a scene with fewer particles than this gets no workgroup at
+/// all from a dispatch that rounds down.
+const DISPATCH_GROUP: usize = 64;
 
 /// The likely causes of a failed comparison, most specific first.
 pub fn diagnose(reference: &Reference, actual: &[Particle], c: &Comparison) -> Vec<Cause> {
@@ -210,6 +222,11 @@ pub fn diagnose(reference: &Reference, actual: &[Particle], c: &Comparison) -> V
     let untouched = moving.iter().filter(|&&i| actual[i] == start[i]).count();
     let not_moved = !moving.is_empty() && untouched * 10 >= moving.len() * 9;
     if not_moved {
+        // Fewer particles than one workgroup, none moved: `count / 64` dispatches no group at
+        // all, which is the likelier mistake (delta_time stays possible).
+        if n < DISPATCH_GROUP && untouched == moving.len() {
+            out.push(Cause::TailUntouched { from: 0, count: n });
+        }
         out.push(Cause::NotMoved { count: untouched });
         return out;
     }

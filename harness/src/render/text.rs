@@ -28,18 +28,47 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         .as_ref()
         .map(|a| format!(" · rendered on {}, {}", a.name, a.driver_info))
         .unwrap_or_default();
-    let _ = writeln!(
-        out,
-        "Score {}/{} · {verdict}{adapter}",
-        fmt_points(report.score),
+    let _ = writeln!(out, "Score {} · {verdict}{adapter}", score_line(report));
+    out
+}
+
+/// "10/10", or with bonus checks "10/10 + 4 bonus" (bonus points add to the score beyond the
+/// maximum: "14/10" would read as a bug).
+pub fn score_line(report: &GradeReport) -> String {
+    let bonus: f64 = report
+        .checks
+        .iter()
+        .filter(|c| c.bonus)
+        .map(|c| c.score)
+        .sum();
+    let base = format!(
+        "{}/{}",
+        fmt_points(report.score - bonus),
         fmt_points(report.max_score)
     );
-    out
+    if bonus > 0.0 {
+        format!("{base} + {} bonus", fmt_points(bonus))
+    } else {
+        base
+    }
+}
+
+/// How an unpassed bonus check is marked: not a failure of the exercise. "not attempted" when
+/// the submission does not do what the bonus asks at all (the effect is missing, or the
+/// variant draws as the course's own scene), else "not passed".
+fn bonus_status(check: &CheckResult) -> &'static str {
+    match check.diagnosis.as_deref() {
+        Some("effect_missing" | "todo") => "bonus, not attempted",
+        _ if check.verdict == Verdict::Skipped => "bonus, not run",
+        _ => "bonus, not passed",
+    }
 }
 
 fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
     let mark = match check.verdict {
         Verdict::Pass => style.good("✓"),
+        // A bonus never fails the exercise: it is not drawn as a failure.
+        _ if check.bonus => style.dim("○"),
         Verdict::Fail => style.bad("✗"),
         Verdict::Skipped => style.dim("-"),
     };
@@ -52,7 +81,12 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
     } else {
         String::new()
     };
-    let _ = writeln!(out, "  {mark} {}{points}", check.title);
+    let status = if check.bonus && !check.passed {
+        format!(" {}", style.dim(&format!("({})", bonus_status(check))))
+    } else {
+        String::new()
+    };
+    let _ = writeln!(out, "  {mark} {}{points}{status}", check.title);
     // The body is written unindented, capped as every format caps a check's output, then
     // indented: the cap counts what the student wrote and the tools said, not our indentation.
     let body = check_body(check, style);
@@ -125,6 +159,45 @@ pub fn fmt_points(points: f64) -> String {
 mod tests {
     use super::*;
     use crate::render::cap::MAX_CHECK_OUTPUT_CHARS;
+
+    #[test]
+    fn bonus_checks_are_marked_as_bonus_and_counted_apart() {
+        let mut passed_bonus = CheckResult::new("particles:gravity", "bonus: gravity", 4.0)
+            .pass("Matches the CPU reference.");
+        passed_bonus.bonus = true;
+        let mut missing = CheckResult::new("particles:drag", "bonus: drag", 1.0)
+            .fail("After step 50 ...")
+            .diagnose("effect_missing");
+        missing.bonus = true;
+        let mut wrong = CheckResult::new("particles:attractor", "bonus: attractor", 1.0)
+            .fail("After step 50 ...");
+        wrong.bonus = true;
+        let report = GradeReport::new(
+            "ex5",
+            "Particles",
+            "exercises/ex5".to_string(),
+            None,
+            vec![
+                CheckResult::new("particles:bounce", "bounce", 10.0).pass("ok"),
+                passed_bonus,
+                missing,
+                wrong,
+            ],
+            Default::default(),
+        );
+        let text = super::report(&report, &Style::plain());
+        assert!(text.contains("  ✓ bonus: gravity [4/4]\n"), "{text}");
+        assert!(
+            text.contains("  ○ bonus: drag [0/1] (bonus, not attempted)\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("  ○ bonus: attractor [0/1] (bonus, not passed)\n"),
+            "{text}"
+        );
+        assert!(!text.contains('✗'), "{text}");
+        assert!(text.contains("Score 10/10 + 4 bonus · passed"), "{text}");
+    }
 
     #[test]
     fn a_long_check_body_is_capped_and_says_so() {
