@@ -1034,3 +1034,40 @@ pub fn output_label(
         )
     }
 }
+
+#[cfg(test)]
+mod feedback_tests {
+    use super::*;
+
+    #[test]
+    fn a_passing_chain_with_a_failing_pass_says_how_both_hold() {
+        let chain = CheckResult::new("scene:bloom", "scene bloom", 2.0).pass("Matches.");
+        let blur = CheckResult::new("stage:bloom:blur_h", "pass blur_h", 1.0).fail("Differs.");
+        let ok = CheckResult::new("stage:bloom:threshold", "pass threshold", 1.0).pass("ok");
+        let explained = explain_passing_chain(chain.clone(), &[ok.clone(), blur]);
+        assert!(explained.passed);
+        assert!(
+            explained
+                .message
+                .contains("The final image passes although blur_h fails on its own"),
+            "{}",
+            explained.message
+        );
+        assert_eq!(explain_passing_chain(chain.clone(), &[ok]), chain);
+    }
+
+    #[test]
+    fn a_lint_on_valid_wgsl_is_not_called_a_wgsl_error() {
+        let checks = [
+            CheckResult::new("wgsl:compute.wgsl", "valid", 0.0).pass("ok"),
+            CheckResult::new("bounds:compute.wgsl", "guard", 0.0).fail("no guard"),
+        ];
+        let reason = shader_block_reason(&checks);
+        assert!(
+            reason.contains("compute.wgsl is valid WGSL") && !reason.contains("WGSL errors"),
+            "{reason}"
+        );
+        let checks = [CheckResult::new("wgsl:shader.wgsl", "valid", 0.0).fail("bad")];
+        assert!(shader_block_reason(&checks).contains("fix the WGSL errors in shader.wgsl"));
+    }
+}

@@ -53,21 +53,22 @@ pub fn grade(
     let check = check.metric("ssim", score).metric("min_ssim", min_ssim);
     if score >= min_ssim {
         return check.pass(format!(
-            "SSIM {score:.4} against the reference's {} (pass mark {min_ssim}).",
+            "Matches the reference's {}: similarity {score:.4}, needs {min_ssim} (SSIM).",
             describe(pass)
         ));
     }
     let failed = |message: String| check.clone().fail(message);
     match explain(pass, actual, inputs) {
         Some(mistake) => failed(format!(
-            "SSIM {score:.4} (pass mark {min_ssim}). {}",
+            "Differs from the reference's {}: similarity {score:.4}, needs {min_ssim} (SSIM). {}",
+            describe(pass),
             mistake.message
         ))
         .diagnose(mistake.diagnosis)
         .hint(mistake.hint),
         None => failed(format!(
-            "SSIM {score:.4} (pass mark {min_ssim}): the {} differs from the reference's, and \
-             from every common mistake the grader knows. {}",
+            "The {} differs from the reference's (similarity {score:.4}, needs {min_ssim}; SSIM), \
+             and from every common mistake the grader knows. {}",
             describe(pass),
             difference_summary(actual, expected)
         ))
