@@ -268,9 +268,11 @@ pub fn check_keeping(
             timings.run_ms = rendered.duration.as_millis() as u64;
             adapter = rendered.adapter.clone();
             let out_dir = workspace.kata().join("out").join(&key);
-            let scene_checks = grade_scenes(
+            let mut scene_checks = grade_scenes(
                 workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
             )?;
+            // Nothing drawn: the source tells a culled triangle from one at w = 0.
+            crate::compare::clues::refine(&mut scene_checks, &files);
             // A wgpu error that an interface mismatch reported above predicts is not explained
             // again in every scene.
             let interface = checks
@@ -373,9 +375,9 @@ pub fn shader_checks(
             .count();
         let mut check = plan::wgsl(&spec.file);
         check = if errors == 0 {
-            check.pass("naga parsed and validated it.")
+            check.pass("No errors: it parses and its types check (naga, wgpu's WGSL compiler).")
         } else {
-            block("Not run: fix the WGSL errors above first.".to_string());
+            block(format!("Not run: fix the WGSL errors in {} above first.", spec.file));
             let first = &outcome.diagnostics[0];
             let at = first
                 .position()
@@ -411,8 +413,8 @@ pub fn shader_checks(
                     entry.pass(format!("Found {names}."))
                 } else {
                     block(format!(
-                        "Not run: {} lacks the course's entry points (see above); the program \
-                         cannot build its pipelines without them.",
+                        "Not run: {} lacks an entry point the course's Rust uses (above); add \
+                         it first.",
                         spec.file
                     ));
                     let message = found
@@ -453,8 +455,10 @@ pub fn shader_checks(
                         )),
                         Some(d) => {
                             block(format!(
-                                "Not run: {} must guard its index with arrayLength first (see \
-                                 above): without it the last workgroup writes past the buffer.",
+                                "Not run: {} is valid WGSL, but its compute entry point must \
+                                 return early past the array's end (above); without that guard \
+                                 the last workgroup would write out of bounds. Add the guard \
+                                 first.",
                                 spec.file
                             ));
                             let mut guard = guard
@@ -754,6 +758,21 @@ pub fn grade_scenes(
         .first()
         .and_then(|i| i.as_ref().ok())
         .map(|o| &o.image);
+    // Animated exercises: how fast the student's shape turns, from every scene of the first
+    // one's size, beside the reference's (compare/turn.rs).
+    let turning = exercise
+        .animated
+        .then(|| {
+            let same: Vec<(f32, &RgbaImage, &RgbaImage)> = scenes
+                .iter()
+                .zip(images)
+                .zip(expected)
+                .filter(|((s, _), _)| (s.width, s.height) == (scenes[0].width, scenes[0].height))
+                .filter_map(|((s, i), e)| i.as_ref().ok().map(|o| (s.time, &o.image, e)))
+                .collect();
+            crate::compare::turn::measure(&same)
+        })
+        .flatten();
     let mut checks = Vec::new();
     // wgpu errors already said, by their course-language messages, with the scene that first
     // showed them: a mistake that spoils every scene is explained once.
@@ -817,6 +836,8 @@ pub fn grade_scenes(
                     variant: scene.variant.as_deref(),
                     animated: exercise.animated,
                     first_scene,
+                    turning,
+                    target: Some(exercise.target_format),
                 };
                 picture::grade(check, actual, &expected[i], &ctx)
             }
@@ -842,6 +863,8 @@ pub fn grade_scenes(
         };
         if !scene.chain.is_empty() && !check.passed {
             check = explain_chain(check, scene, &stages);
+        } else if !scene.chain.is_empty() {
+            check = explain_passing_chain(check, &stages);
         }
         checks.push(check);
         checks.extend(stages);
@@ -956,8 +979,8 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         .metrics
         .iter()
         .find(|m| m.name == "ssim")
-        .map(|m| format!("SSIM {:.4}", m.value))
-        .unwrap_or_else(|| "the SSIM".to_string());
+        .map(|m| format!("similarity {:.4}", m.value))
+        .unwrap_or_else(|| "the similarity".to_string());
     let needs = scene.min_ssim.unwrap_or(0.95);
     let failing: Vec<String> = stages
         .iter()
@@ -987,10 +1010,33 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         )
     };
     let mut check = check.fail(format!(
-        "The final image of the chain {chain} differs from the reference: {score} over the drawn area, needs {needs}. {why}"
+        "The final image of the chain {chain} differs from the reference: {score}, needs {needs} (SSIM of the drawn area). {why}"
     ));
     check.hints = vec![hint];
     check.diagnosis = Some("chain_differs".to_string());
+    check
+}
+
+/// A chain whose final image passes while a pass of it fails on its own: say how both can be
+/// true, so the ✓ does not read as "the pass is fine".
+fn explain_passing_chain(mut check: CheckResult, stages: &[CheckResult]) -> CheckResult {
+    let failing: Vec<&str> = stages
+        .iter()
+        .filter(|c| !c.passed)
+        .filter_map(|c| c.name.pass())
+        .collect();
+    if failing.is_empty() {
+        return check;
+    }
+    let (list, verb) = match failing.as_slice() {
+        [one] => (one.to_string(), "fails"),
+        many => (many.join(", "), "fail"),
+    };
+    check.message.push_str(&format!(
+        " The final image passes although {list} {verb} on its own (below): the passes after \
+         it hide the difference in this scene (a blur spreads a small error out), but another \
+         scene or input would show it. Fix {list}: its own check is what costs points."
+    ));
     check
 }
 
@@ -1111,5 +1157,27 @@ pub fn output_label(
             exercise.id,
             cargo_build::stage_key(&exercise.id, dir)
         )
+    }
+}
+
+#[cfg(test)]
+mod feedback_tests {
+    use super::*;
+
+    #[test]
+    fn a_passing_chain_with_a_failing_pass_says_how_both_hold() {
+        let chain = CheckResult::new("scene:bloom", "scene bloom", 2.0).pass("Matches.");
+        let blur = CheckResult::new("stage:bloom:blur_h", "pass blur_h", 1.0).fail("Differs.");
+        let ok = CheckResult::new("stage:bloom:threshold", "pass threshold", 1.0).pass("ok");
+        let explained = explain_passing_chain(chain.clone(), &[ok.clone(), blur]);
+        assert!(explained.passed);
+        assert!(
+            explained
+                .message
+                .contains("The final image passes although blur_h fails on its own"),
+            "{}",
+            explained.message
+        );
+        assert_eq!(explain_passing_chain(chain.clone(), &[ok]), chain);
     }
 }

@@ -262,7 +262,8 @@ pub fn particles(scene: &SceneSpec, sim: &SimulationSpec) -> CheckResult {
         CheckResult::new(
             CheckId::Particles(scene.name.clone()),
             format!(
-                "particles of scene {} ({} particles, {} steps, {})",
+                "{}particles of scene {} ({} particles, {} steps, {})",
+                if scene.bonus { "bonus: " } else { "" },
                 scene.name,
                 sim.particles,
                 sim.steps,

@@ -81,6 +81,8 @@ fn check_all(
             Source::Folder(dir) => dir.clone(),
         };
         let submission = Submission::at(&workspace, &dir);
+        // Hashed before grading: a save during the grading makes the status stale, not wrong.
+        let content = crate::progress::content_hash(&dir, exercise);
         let (report, outputs) = if view.keeps_images() {
             grade::check_keeping(&workspace, exercise, &submission, &references, options)?
         } else {
@@ -88,7 +90,7 @@ fn check_all(
             (report, None)
         };
         if matches!(source, Source::Exercise) {
-            Progress::record(&workspace.kata(), &report);
+            Progress::record(&workspace.kata(), &report, content);
         }
         let label = grade::output_label(&workspace, exercise, &submission);
         shown.push(crate::page::show(
