@@ -19,7 +19,7 @@ use anyhow::{bail, Context};
 use sha2::{Digest, Sha256};
 use std::io::{BufRead, BufReader, IsTerminal, Read};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 /// The dependencies a submission may use, taken from the workspace's `[workspace.dependencies]`.
@@ -82,7 +82,9 @@ pub fn build(
         });
     }
 
-    let target_dir = target_dir(workspace);
+    // A private target directory holding the framework's compiled units (sandbox.rs).
+    let framework = staged_manifest(workspace, "kata-framework")?;
+    let target_dir = crate::sandbox::prepare_target(workspace, &stage, &framework)?;
     let binary = target_dir.join("debug").join(&package);
     if !quiet {
         let first = if binary.exists() {
@@ -95,13 +97,9 @@ pub fn build(
 
     let started = Instant::now();
     let show_progress = !quiet && std::io::stderr().is_terminal();
-    let mut child = Command::new(cargo_program())
-        .arg("build")
-        .arg("--manifest-path")
-        .arg(stage.join("Cargo.toml"))
+    // cargo build, sandboxed: it reads the toolchain, the framework and this stage only.
+    let mut child = crate::sandbox::build_command(workspace, &stage, &target_dir)?
         .arg("--message-format=json")
-        .env("CARGO_TARGET_DIR", &target_dir)
-        .current_dir(&stage)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(if show_progress {
@@ -141,6 +139,7 @@ pub fn build(
     diagnostics.truncate(MAX_DIAGNOSTICS);
     let succeeded = status.success() && binary.exists();
     let cargo_error = if !succeeded && !diagnostics.iter().any(|d| d.severity == Severity::Error) {
+        crate::sandbox::launch_failure(status, &stderr)?;
         Some(crate::runner::last_lines(&stderr, 20))
     } else {
         None
@@ -240,10 +239,6 @@ pub fn target_dir(workspace: &Workspace) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| workspace.root.join("target"))
-}
-
-fn cargo_program() -> std::ffi::OsString {
-    std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into())
 }
 
 /// A short stable name for a submission folder, so each folder keeps its own staged crate and
@@ -385,7 +380,7 @@ fn write_if_changed(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 
 /// The staged crate's manifest: the workspace's pinned dependencies and profiles, so that the
 /// staged build reuses the workspace's compiled wgpu.
-fn staged_manifest(workspace: &Workspace, package: &str) -> anyhow::Result<String> {
+pub(crate) fn staged_manifest(workspace: &Workspace, package: &str) -> anyhow::Result<String> {
     let root_path = workspace.root.join("Cargo.toml");
     let root: toml::Table = std::fs::read_to_string(&root_path)
         .with_context(|| format!("reading {}", root_path.display()))?
@@ -464,6 +459,9 @@ fn compiler_message(line: &str, package: &str, submission: &Submission) -> Optio
             &format!("--> {}/src/", submission.display.trim_end_matches('/')),
         );
     let mut hints = Vec::new();
+    // A file the sandbox refused: say so in the course's words (sandbox.rs).
+    let root = crate::workspace::Workspace::locate().root;
+    let text = crate::sandbox::explain_compile_error(&text, Some(&root)).unwrap_or(text);
     if text.contains("couldn't read") && text.contains(".wgsl") {
         hints.push(
             "the grader builds only src/: load shaders at run time with gpu.wgsl(\"shader.wgsl\") \

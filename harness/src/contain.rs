@@ -10,6 +10,7 @@
 //! inside llvmpipe that nothing on the heap explains. `RLIMIT_DATA` counts what an unbounded
 //! allocation grows and can be checked against `VmData`, so it is the one used.
 
+use crate::sandbox::Rules;
 use std::ffi::OsString;
 use std::path::Path;
 use std::process::{Command, ExitCode, ExitStatus};
@@ -82,8 +83,8 @@ pub fn launch_from_args() -> Option<ExitCode> {
         return None;
     }
     Some(match parse(&args[1..]) {
-        Ok((limits, program, rest)) => {
-            let error = apply_and_exec(limits, &program, &rest);
+        Ok((limits, sandbox, program, rest)) => {
+            let error = apply_and_exec(limits, sandbox.as_ref(), &program, &rest);
             eprintln!("harness {CONTAIN_ARG}: {error}");
             ExitCode::from(LAUNCH_FAILED)
         }
@@ -97,10 +98,11 @@ pub fn launch_from_args() -> Option<ExitCode> {
 /// The launcher's own failure (bad limits, no such program), never the submission's.
 pub const LAUNCH_FAILED: u8 = 125;
 
-type Parsed = (Limits, OsString, Vec<OsString>);
+type Parsed = (Limits, Option<Rules>, OsString, Vec<OsString>);
 
 fn parse(args: &[OsString]) -> Result<Parsed, String> {
     let mut limits = Limits::default();
+    let mut sandbox = None;
     let mut i = 0;
     while i < args.len() {
         let flag = args[i].to_string_lossy();
@@ -109,7 +111,14 @@ fn parse(args: &[OsString]) -> Result<Parsed, String> {
                 .get(i + 1)
                 .ok_or("no program after `--`")?
                 .to_os_string();
-            return Ok((limits, program, args[i + 2..].to_vec()));
+            return Ok((limits, sandbox, program, args[i + 2..].to_vec()));
+        }
+        // The sandbox's rules (sandbox.rs): `--sandbox-read PATH` and the like.
+        if let Some(value) = args.get(i + 1) {
+            if Rules::take_flag(&mut sandbox, &flag, value) {
+                i += 2;
+                continue;
+            }
         }
         let value = args
             .get(i + 1)
@@ -126,7 +135,12 @@ fn parse(args: &[OsString]) -> Result<Parsed, String> {
     Err("usage: harness __contain [--memory BYTES] [--file-size BYTES] -- PROGRAM [ARGS]".into())
 }
 
-fn apply_and_exec(limits: Limits, program: &OsString, args: &[OsString]) -> std::io::Error {
+fn apply_and_exec(
+    limits: Limits,
+    sandbox: Option<&Rules>,
+    program: &OsString,
+    args: &[OsString],
+) -> std::io::Error {
     use rustix::process::{setrlimit, Resource, Rlimit};
     let set = |resource, bytes| {
         setrlimit(
@@ -143,6 +157,10 @@ fn apply_and_exec(limits: Limits, program: &OsString, args: &[OsString]) -> std:
         .and_then(|()| set(Resource::Core, 0));
     if let Err(e) = applied {
         return std::io::Error::other(format!("setting the limits: {e}"));
+    }
+    // The Landlock sandbox, last before the exec (sandbox.rs).
+    if let Some(Err(e)) = sandbox.map(crate::sandbox::apply) {
+        return std::io::Error::other(format!("setting up the sandbox: {e}"));
     }
     use std::os::unix::process::CommandExt;
     // `exec` keeps the environment, working directory, pipes and process group the runner
@@ -213,7 +231,7 @@ mod tests {
 
     #[test]
     fn parses_limits_and_the_program() {
-        let (limits, program, rest) = parse(&os(&[
+        let (limits, _, program, rest) = parse(&os(&[
             "--memory",
             "1024",
             "--file-size",

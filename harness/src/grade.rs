@@ -77,7 +77,8 @@ pub fn run_scenes(
         protocol: PROTOCOL_VERSION,
         exercise: exercise.id.clone(),
         adapter: options.adapter.clone(),
-        shader_dir: submission.dir.clone(),
+        // The sandbox lets the child read only its run folder: it gets copies of its shaders.
+        shader_dir: work_dir.join("out"),
         output_dir: work_dir.join("out"),
         scenes: scenes
             .iter()
@@ -86,6 +87,7 @@ pub fn run_scenes(
     };
     let mut inputs = simulation_inputs(scenes)?;
     inputs.extend(isolated_inputs(workspace, exercise, scenes)?);
+    inputs.extend(crate::sandbox::shader_copies(&submission.dir)?);
     let run = runner::run(
         binary,
         &request,

@@ -25,6 +25,7 @@ pub mod reference;
 pub mod render;
 pub mod report;
 pub mod runner;
+pub mod sandbox;
 pub mod shader_report;
 pub mod simulation;
 pub mod submission;

@@ -83,7 +83,10 @@ pub fn run(
     std::fs::write(&request_path, serde_json::to_vec_pretty(request)?)?;
 
     let launcher = contain::launcher().context("finding the harness binary to start the child")?;
-    let mut command = contain::command(&launcher, binary, limits);
+    // The Landlock sandbox: its own binary, the system, its run folder (sandbox.rs).
+    crate::sandbox::ensure()?;
+    let rules = crate::sandbox::run_rules(binary, work_dir);
+    let mut command = crate::sandbox::command(&launcher, binary.as_os_str(), limits, &rules);
     use std::os::unix::process::CommandExt;
     command
         // Its own process group: a timeout kills everything the submission started.
