@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 out=${1:-kata-result.json}
 
 set +e
-cargo run -q -p harness -- check --all --format classroom -q > "$out"
+cargo run -q -p harness -- check --all --format classroom -q --require-sandbox > "$out"
 status=$?
 set -e
 # 0 (passed) and 1 (not passed) are both grades; 2 means the grader itself failed, and the

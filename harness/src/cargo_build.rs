@@ -395,7 +395,12 @@ pub(crate) fn staged_manifest(workspace: &Workspace, package: &str) -> anyhow::R
     let mut headless = toml::Table::new();
     headless.insert(
         "path".into(),
-        workspace.headless().to_string_lossy().into_owned().into(),
+        // The real folder, so that a workspace reached through links builds the same units.
+        (workspace.headless().canonicalize())
+            .unwrap_or_else(|_| workspace.headless())
+            .to_string_lossy()
+            .into_owned()
+            .into(),
     );
     dependencies.insert("headless".into(), headless.into());
     for name in SUBMISSION_DEPENDENCIES {

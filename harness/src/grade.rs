@@ -257,14 +257,17 @@ pub fn check(
         }
     }
     timings.total_ms = started.elapsed().as_millis() as u64;
-    Ok(GradeReport::new(
+    let mut report = GradeReport::new(
         &exercise.id,
         &exercise.title,
         submission.display.clone(),
         adapter,
         checks,
         timings,
-    ))
+    );
+    // Every report records the sandbox in force (sandbox.rs).
+    report.sandbox = Some(crate::sandbox::in_force());
+    Ok(report)
 }
 
 fn files_check(
@@ -503,6 +506,15 @@ fn scene_image(scene: &SceneSpec, run: &runner::RunOutcome, submission: &Submiss
                     .fail(format!("Your code stopped at a TODO at {at}: {message}."))
                     .diagnose("todo")
                     .hint("Replace the todo!() with your code; the TODO comments above it say what to write.")
+            } else if let Some(denied) =
+                crate::sandbox::explain_panic(message, Some(&submission_root()))
+            {
+                // The sandbox refused a file or a connection (sandbox.rs).
+                check
+                    .fail(format!(
+                        "Your code panicked at {at}: {denied}. It said: {message}."
+                    ))
+                    .diagnose("sandbox_denied")
             } else {
                 check
                     .fail(format!("Your code panicked at {at}: {message}."))
@@ -606,6 +618,11 @@ fn with_limit(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
         }
         None => check,
     }
+}
+
+/// The workspace root, to shorten paths in the sandbox's messages.
+fn submission_root() -> std::path::PathBuf {
+    Workspace::locate().root
 }
 
 /// Only a plain file name inside the output folder is accepted from the child.

@@ -41,10 +41,15 @@ struct RenderArgs {
     /// fails and the report names the limit.
     #[arg(long, value_name = "MIB", default_value_t = harness::contain::DEFAULT_MEMORY >> 20)]
     memory_limit: u64,
+    /// Refuse (exit 2) to run a submission where the kernel cannot sandbox it (no Landlock);
+    /// also `KATA_REQUIRE_SANDBOX=1`.
+    #[arg(long)]
+    require_sandbox: bool,
 }
 
 impl RenderArgs {
     fn options(&self) -> CheckOptions {
+        harness::sandbox::require(self.require_sandbox);
         CheckOptions {
             adapter: AdapterChoice::parse(&self.adapter),
             timeout: Duration::from_secs(self.timeout),

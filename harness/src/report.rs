@@ -179,6 +179,10 @@ pub struct GradeReport {
     pub checks: Vec<CheckResult>,
     /// Phase timings.
     pub timings: Timings,
+    /// The sandbox the submission's build and run were confined by (`sandbox.rs`); absent in
+    /// reports from before it, and in reports of nothing that ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sandbox: Option<crate::sandbox::SandboxInfo>,
 }
 
 impl GradeReport {
@@ -209,6 +213,7 @@ impl GradeReport {
             adapter,
             checks,
             timings,
+            sandbox: None,
         }
     }
 

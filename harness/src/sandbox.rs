@@ -477,7 +477,9 @@ fn framework_key(workspace: &Workspace, manifest: &str) -> anyhow::Result<String
     }
     files.sort();
     for path in files {
-        hash.update(path.as_os_str().as_encoded_bytes());
+        // Relative paths: the same course reached through links has the same key.
+        let relative = path.strip_prefix(&workspace.root).unwrap_or(&path);
+        hash.update(relative.as_os_str().as_encoded_bytes());
         hash.update(std::fs::read(&path).unwrap_or_default());
     }
     Ok(hash
@@ -709,10 +711,11 @@ pub fn explain_panic(message: &str, root: Option<&Path>) -> Option<String> {
 }
 
 fn outside(path: &str, verb: &str, root: Option<&Path>) -> String {
+    let path = lexically_normal(Path::new(path));
     let shown = root
-        .and_then(|r| Path::new(path).strip_prefix(r).ok())
+        .and_then(|r| path.strip_prefix(r).ok())
         .map(|p| p.display().to_string())
-        .unwrap_or_else(|| path.to_string());
+        .unwrap_or_else(|| path.display().to_string());
     if verb == "write" {
         format!(
             "your code tried to write `{shown}`, outside your submission: the grader only lets \
@@ -721,6 +724,23 @@ fn outside(path: &str, verb: &str, root: Option<&Path>) -> String {
     } else {
         format!("your code tried to read `{shown}`, outside your submission: {ONLY_OWN_FILES}")
     }
+}
+
+/// `path` with `.` and `..` taken out without asking the file system (rustc names an
+/// `include_str!` path as written, `stage/../../x`).
+fn lexically_normal(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
 }
 
 fn is_denied(message: &str) -> bool {
@@ -779,8 +799,9 @@ mod tests {
 
     #[test]
     fn explains_rustcs_denied_include() {
-        let message = "couldn't read `/work/c/solutions/ex2/shader.wgsl`: Permission denied \
-                       (os error 13)";
+        let message =
+            "couldn't read `/work/c/target/kata/stage/kata-ex2-1/../../../../solutions/ex2/\
+                       shader.wgsl`: Permission denied (os error 13)";
         assert_eq!(
             explain_compile_error(message, Some(Path::new("/work/c"))).as_deref(),
             Some(

@@ -10,6 +10,7 @@ mod dev;
 mod diff;
 mod fixtures;
 mod hostile;
+mod sandbox;
 mod snapshots;
 mod support;
 mod watch;

@@ -4,6 +4,7 @@
 //! batch throughput ([`end_to_end`]). Targets are checked here, never by timed test assertions.
 
 pub mod end_to_end;
+pub mod sandbox;
 pub mod ssim;
 
 use crate::particles::policy::{compare, Policy, Reference};
@@ -180,8 +181,9 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
     let mut failure = None;
     if !options.cpu_only {
         progress("ex5 solution's steps on the GPU adapter");
-        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 3] = [
+        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 4] = [
             &|| gpu_particles(&sizes, options.steps, &options.check),
+            &|| sandbox::figures(&progress),
             &|| end_to_end::check_figures(options.runs, &progress),
             &|| end_to_end::batch_figures(options.batch, &progress),
         ];

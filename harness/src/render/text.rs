@@ -34,6 +34,13 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         fmt_points(report.score),
         fmt_points(report.max_score)
     );
+    if let Some(sandbox) = &report.sandbox {
+        let _ = writeln!(
+            out,
+            "{}",
+            style.dim(&format!("sandbox: {}", sandbox.line()))
+        );
+    }
     out
 }
 
