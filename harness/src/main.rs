@@ -151,6 +151,9 @@ enum Command {
         /// Only the CPU figures (SSIM, particle reference): no GPU, no child processes.
         #[arg(long)]
         cpu_only: bool,
+        /// Only the sandbox's cost per child (sandbox/*).
+        #[arg(long)]
+        sandbox_only: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -397,6 +400,7 @@ fn run() -> ExitCode {
             runs,
             batch,
             cpu_only,
+            sandbox_only,
             render,
         } => commands::bench::run(&commands::bench::BenchOptions {
             json: json || format == commands::bench::BenchFormat::Json,
@@ -404,6 +408,7 @@ fn run() -> ExitCode {
             runs: runs.max(1),
             batch: batch.max(1),
             cpu_only,
+            sandbox_only,
             check: render.options(),
         }),
     }

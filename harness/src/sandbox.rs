@@ -287,13 +287,32 @@ fn system_exec() -> Vec<PathBuf> {
     .collect()
 }
 
-/// Folders every sandboxed process reads: configuration, the kernel's views of processes and
-/// devices, and the libraries `LD_LIBRARY_PATH` names.
+/// What every sandboxed process reads: the kernel's views of processes and devices, the
+/// libraries `LD_LIBRARY_PATH` names, and of `/etc` only what the dynamic loader, the Vulkan
+/// loader, Mesa and the toolchain look at (not all of it: a grader running as root could
+/// otherwise hand `/etc/shadow` to a submission that prints it in its feedback).
 fn system_read() -> Vec<PathBuf> {
-    let mut read: Vec<PathBuf> = ["/etc", "/proc", "/sys"]
-        .into_iter()
-        .map(PathBuf::from)
-        .collect();
+    let etc = [
+        "ld.so.cache",
+        "ld.so.conf",
+        "ld.so.conf.d",
+        "ld.so.preload",
+        "alternatives",
+        "vulkan",
+        "drirc",
+        "drirc.d",
+        "glvnd",
+        "localtime",
+        "passwd",
+        "group",
+        "nsswitch.conf",
+        "host.conf",
+        "os-release",
+        "gai.conf",
+        "mtab",
+    ];
+    let mut read: Vec<PathBuf> = ["/proc", "/sys"].into_iter().map(PathBuf::from).collect();
+    read.extend(etc.iter().map(|name| Path::new("/etc").join(name)));
     read.extend(env_paths("LD_LIBRARY_PATH"));
     read
 }
@@ -366,7 +385,10 @@ pub fn build_rules(workspace: &Workspace, stage: &Path, target: &Path) -> Rules 
     let mut write = vec![stage.to_path_buf(), target.to_path_buf()];
     if let Some(home) = cargo_home() {
         exec.push(home.join("bin"));
-        read.push(home.clone());
+        // The registry and its sources and cargo's configuration: not `credentials.toml`.
+        for name in ["registry", "git", "config.toml", "config", "env"] {
+            read.push(home.join(name));
+        }
         // cargo's locks and its record of the registry files in use.
         for name in [".package-cache", ".package-cache-mutate", ".global-cache"] {
             write.push(home.join(name));

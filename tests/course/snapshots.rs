@@ -10,6 +10,8 @@ fn settings() -> insta::Settings {
     settings.add_filter(r"(\[fixtures\]/ex\d-[a-z_]+)-\d+", "$1");
     settings.add_filter(r"-[0-9a-f]{10}/", "-[key]/");
     settings.add_filter(r"rendered on [^\n]*", "rendered on [adapter]");
+    // The sandbox in force depends on the kernel (tests/course/sandbox.rs checks it).
+    settings.add_filter(r"sandbox: [^\n]*", "sandbox: [sandbox]");
     // Whether cargo ran or a cached build was reused depends on which test ran first.
     settings.add_filter(
         r"(cargo build succeeded \(\d+\.\d s\)|Unchanged since it last built: reused that build)\.",
@@ -85,6 +87,7 @@ fn json_report_for_swapped_channels() {
     settings().bind(|| {
         insta::assert_json_snapshot!("ex2_channels_swapped_json", report, {
             ".adapter" => "[adapter]",
+            ".sandbox" => "[sandbox]",
             ".timings" => "[timings]",
             ".submission" => "[submission]",
             ".checks[].artifacts[].path" => "[path]",

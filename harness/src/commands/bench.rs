@@ -157,6 +157,8 @@ pub struct BenchOptions {
     pub batch: usize,
     /// Only the CPU figures (SSIM, particles): no GPU, no child processes.
     pub cpu_only: bool,
+    /// Only the sandbox's figures (`sandbox/*`, bench/sandbox.rs).
+    pub sandbox_only: bool,
     /// How scenes render (adapter, timeout).
     pub check: crate::grade::CheckOptions,
 }
@@ -174,6 +176,15 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
             eprintln!("bench: {what}…");
         }
     };
+    if options.sandbox_only {
+        return match sandbox::figures(&progress) {
+            Ok(figures) => {
+                print(&figures, options.json);
+                std::process::ExitCode::SUCCESS
+            }
+            Err(e) => super::harness_failure(&e, crate::render::Format::Text),
+        };
+    }
     let mut figures = ssim::figures(&ssim::SIZES, 5, &progress);
     let sizes = [10_000, 1_000_003];
     progress("CPU particle reference");

@@ -5,8 +5,8 @@
 //!   the cost of the thread alone;
 //! - `sandbox/launch/none` and `sandbox/launch/landlock`: a whole `harness __contain -- true`,
 //!   without and with the run's rules (process start, limits, sandbox, exec);
-//! - `sandbox/launch/netns`: the same with the rules and a fresh user and network namespace
-//!   (`unshare -rn`), the extra that would also close UDP and every other socket on kernels
+//! - `sandbox/launch/netns`: the same inside a fresh user and network namespace
+//!   (`unshare -rn harness __contain …`), the extra that would also close UDP and every other socket on kernels
 //!   whose Landlock predates UDP rules; left out where `unshare` is missing or refused.
 
 use super::{median_seconds, BenchFigure};
@@ -76,8 +76,15 @@ pub fn figures(progress: &dyn Fn(&str)) -> anyhow::Result<Vec<BenchFigure>> {
     // Ubuntu 24.04), there is no figure.
     let unshare = Path::new("/usr/bin/unshare");
     let netns = launch("sandbox/launch/netns", &|| {
-        let mut command = sandbox::command(&launcher, unshare.as_os_str(), limits, &rules);
-        command.arg("-rn").arg("--").arg(truth);
+        // The namespace first (writing its uid map needs /proc, which the rules keep
+        // read-only), then the sandbox inside it.
+        let inner = sandbox::command(&launcher, truth.as_os_str(), limits, &rules);
+        let mut command = Command::new(unshare);
+        command
+            .arg("-rn")
+            .arg("--")
+            .arg(inner.get_program())
+            .args(inner.get_args());
         command
     });
     figures.extend(netns.ok());
