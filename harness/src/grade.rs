@@ -83,7 +83,8 @@ pub fn run_scenes(
         protocol: PROTOCOL_VERSION,
         exercise: exercise.id.clone(),
         adapter: options.adapter.clone(),
-        shader_dir: submission.dir.clone(),
+        // The sandbox lets the child read only its run folder: it gets copies of its shaders.
+        shader_dir: work_dir.join("out"),
         output_dir: work_dir.join("out"),
         scenes: scenes
             .iter()
@@ -92,6 +93,7 @@ pub fn run_scenes(
     };
     let mut inputs = simulation_inputs(scenes)?;
     inputs.extend(isolated_inputs(workspace, exercise, scenes)?);
+    inputs.extend(crate::sandbox::shader_copies(&submission.dir)?);
     let run = runner::run(
         binary,
         &request,
@@ -307,7 +309,7 @@ pub fn check_keeping(
             .unwrap_or_else(|| "Not run.".to_string())
     })?;
     timings.total_ms = started.elapsed().as_millis() as u64;
-    let report = GradeReport::new(
+    let mut report = GradeReport::new(
         &exercise.id,
         &exercise.title,
         submission.display.clone(),
@@ -316,6 +318,8 @@ pub fn check_keeping(
         timings,
     )
     .in_workspace(workspace);
+    // Every report records the sandbox in force (sandbox.rs).
+    report.sandbox = Some(crate::sandbox::in_force());
     Ok((report, kept))
 }
 
@@ -377,7 +381,10 @@ pub fn shader_checks(
         check = if errors == 0 {
             check.pass("No errors: it parses and its types check (naga, wgpu's WGSL compiler).")
         } else {
-            block(format!("Not run: fix the WGSL errors in {} above first.", spec.file));
+            block(format!(
+                "Not run: fix the WGSL errors in {} above first.",
+                spec.file
+            ));
             let first = &outcome.diagnostics[0];
             let at = first
                 .position()
@@ -544,6 +551,15 @@ fn scene_image(
                     .fail(format!("Your code stopped at a TODO at {at}: {message}."))
                     .diagnose("todo")
                     .hint("Replace the todo!() with your code; the TODO comments above it say what to write.")
+            } else if let Some(denied) =
+                crate::sandbox::explain_panic(message, Some(&submission_root()))
+            {
+                // The sandbox refused a file or a connection (sandbox.rs).
+                check
+                    .fail(format!(
+                        "Your code panicked at {at}: {denied}. It said: {message}."
+                    ))
+                    .diagnose("sandbox_denied")
             } else {
                 check
                     .fail(format!("Your code panicked at {at}: {message}."))
@@ -681,6 +697,11 @@ fn with_limit(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
         }
         None => check,
     }
+}
+
+/// The workspace root, to shorten paths in the sandbox's messages.
+fn submission_root() -> std::path::PathBuf {
+    Workspace::locate().root
 }
 
 /// Only a plain file name inside the output folder is accepted from the child.

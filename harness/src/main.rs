@@ -41,10 +41,15 @@ struct RenderArgs {
     /// fails and the report names the limit.
     #[arg(long, value_name = "MIB", default_value_t = harness::contain::DEFAULT_MEMORY >> 20)]
     memory_limit: u64,
+    /// Refuse (exit 2) to run a submission where the kernel cannot sandbox it (no Landlock);
+    /// also `KATA_REQUIRE_SANDBOX=1`.
+    #[arg(long)]
+    require_sandbox: bool,
 }
 
 impl RenderArgs {
     fn options(&self) -> CheckOptions {
+        harness::sandbox::require(self.require_sandbox);
         CheckOptions {
             adapter: AdapterChoice::parse(&self.adapter),
             timeout: Duration::from_secs(self.timeout),
@@ -170,6 +175,9 @@ enum Command {
         /// Only the CPU figures (SSIM, particle reference): no GPU, no child processes.
         #[arg(long)]
         cpu_only: bool,
+        /// Only the sandbox's cost per child (sandbox/*).
+        #[arg(long)]
+        sandbox_only: bool,
         #[command(flatten)]
         render: RenderArgs,
     },
@@ -469,6 +477,7 @@ fn run() -> ExitCode {
             runs,
             batch,
             cpu_only,
+            sandbox_only,
             render,
         } => commands::bench::run(&commands::bench::BenchOptions {
             json: json || format == commands::bench::BenchFormat::Json,
@@ -476,6 +485,7 @@ fn run() -> ExitCode {
             runs: runs.max(1),
             batch: batch.max(1),
             cpu_only,
+            sandbox_only,
             check: render.options(),
         }),
     }

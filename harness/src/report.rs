@@ -180,6 +180,10 @@ pub struct GradeReport {
     pub checks: Vec<CheckResult>,
     /// Phase timings.
     pub timings: Timings,
+    /// The sandbox the submission's build and run were confined by (`sandbox.rs`); absent in
+    /// reports from before it, and in reports of nothing that ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sandbox: Option<crate::sandbox::SandboxInfo>,
     /// The course workspace graded against, and how the harness found it; `None` in reports
     /// made before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -224,6 +228,7 @@ impl GradeReport {
             checks,
             timings,
             workspace: None,
+            sandbox: None,
         }
     }
 

@@ -13,6 +13,7 @@ mod hostile;
 mod page;
 mod plan;
 mod publish;
+mod sandbox;
 mod snapshots;
 mod support;
 mod watch;

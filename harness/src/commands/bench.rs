@@ -4,6 +4,7 @@
 //! batch throughput ([`end_to_end`]). Targets are checked here, never by timed test assertions.
 
 pub mod end_to_end;
+pub mod sandbox;
 pub mod ssim;
 
 use crate::particles::policy::{compare, Policy, Reference};
@@ -230,6 +231,8 @@ pub struct BenchOptions {
     pub batch: usize,
     /// Only the CPU figures (SSIM, particles): no GPU, no child processes.
     pub cpu_only: bool,
+    /// Only the sandbox's figures (`sandbox/*`, bench/sandbox.rs).
+    pub sandbox_only: bool,
     /// How scenes render (adapter, timeout).
     pub check: crate::grade::CheckOptions,
 }
@@ -247,6 +250,15 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
             eprintln!("bench: {what}…");
         }
     };
+    if options.sandbox_only {
+        return match sandbox::figures(&progress) {
+            Ok(figures) => {
+                print(&figures, options.json);
+                std::process::ExitCode::SUCCESS
+            }
+            Err(e) => super::harness_failure(&e, crate::render::Format::Text),
+        };
+    }
     // What a reader needs to judge the figures: the build and how busy the machine was.
     let context = Context::now();
     if !options.json {
@@ -261,8 +273,9 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
     let mut failure = None;
     if !options.cpu_only {
         progress("ex5 solution's steps on the GPU adapter");
-        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 4] = [
+        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 5] = [
             &|| gpu_particles(&sizes, options.steps, &options.check),
+            &|| sandbox::figures(&progress),
             &|| end_to_end::check_figures(options.runs, &progress),
             &|| end_to_end::course_figures(options.runs, &progress),
             &|| end_to_end::batch_figures(options.batch, &progress),

@@ -29,6 +29,13 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         .map(|a| format!(" · rendered on {}, {}", a.name, a.driver_info))
         .unwrap_or_default();
     let _ = writeln!(out, "Score {} · {verdict}{adapter}", score_line(report));
+    if let Some(sandbox) = &report.sandbox {
+        let _ = writeln!(
+            out,
+            "{}",
+            style.dim(&format!("sandbox: {}", sandbox.line()))
+        );
+    }
     // Where the course came from, when it was not the folder the student is in: a harness run
     // from elsewhere grades another checkout's exercises, and should say so.
     if let Some(ws) = &report.workspace {
