@@ -602,6 +602,13 @@ fn gpu_failure(check: CheckResult, gpu_errors: &[String]) -> CheckResult {
         .first()
         .map(|d| d.message.trim_end_matches('.').to_string())
         .unwrap_or_default();
+    // wgpu's own words for the cause, so that the one-line message carries them too.
+    let wgpu = shown
+        .first()
+        .and_then(|d| d.original.as_deref())
+        .and_then(|e| e.lines().map(str::trim).rfind(|l| !l.is_empty()))
+        .map(|l| format!(" (wgpu: {l})"))
+        .unwrap_or_default();
     let follow_on = gpu_errors.len().saturating_sub(shown.len());
     let more = match (shown.len(), follow_on) {
         (0 | 1, 0) => String::new(),
@@ -611,7 +618,7 @@ fn gpu_failure(check: CheckResult, gpu_errors: &[String]) -> CheckResult {
     };
     let mut check = check
         .fail(format!(
-            "wgpu refused to build or draw this scene: {said}{more}."
+            "wgpu refused to build or draw this scene: {said}{more}.{wgpu}"
         ))
         .diagnose("gpu_validation_error");
     if shown.len() > 1 {
@@ -922,9 +929,12 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
         }
         let kind = check.name.kind();
         let scene = check.name.scene().unwrap_or_default().to_string();
+        // A particle check's hints carry its own counts ("19 particles are outside ..."): the
+        // same diagnosis is the same cause. Image checks must also give the same hints.
+        let same_hints = |h: &Vec<String>| kind == "particles" || *h == check.hints;
         match first
             .iter()
-            .find(|(k, d, h, _)| *k == kind && *d == code && *h == check.hints)
+            .find(|(k, d, h, _)| *k == kind && *d == code && same_hints(h))
         {
             Some((_, _, _, at)) => {
                 // The figures stay; the cause and the hints are above. A particle check's first

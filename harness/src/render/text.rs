@@ -15,8 +15,16 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         style.bold(&report.title),
         style.dim(&report.submission)
     );
+    // One line for what passed, and a reason for checks that did not run said once: the
+    // report for one mistake fits on a screen (tests/course/fixtures.rs holds it to that). The
+    // passed checks' messages stay in the JSON report and on the page.
+    let mut reasons: Vec<&str> = Vec::new();
     for check in &report.checks {
-        write_check(&mut out, check, style);
+        let said = check.verdict == Verdict::Skipped && reasons.contains(&check.message.as_str());
+        if check.verdict == Verdict::Skipped && !said {
+            reasons.push(&check.message);
+        }
+        write_check(&mut out, check, style, !(check.passed || said));
     }
     let verdict = if report.passed {
         style.good("passed")
@@ -82,7 +90,7 @@ fn bonus_status(check: &CheckResult) -> &'static str {
     }
 }
 
-fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
+fn write_check(out: &mut String, check: &CheckResult, style: &Style, with_body: bool) {
     let mark = match check.verdict {
         Verdict::Pass => style.good("✓"),
         // A bonus never fails the exercise: it is not drawn as a failure.
@@ -105,6 +113,9 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style) {
         String::new()
     };
     let _ = writeln!(out, "  {mark} {}{points}{status}", check.title);
+    if !with_body {
+        return;
+    }
     // The body is written unindented, capped as every format caps a check's output, then
     // indented: the cap counts what the student wrote and the tools said, not our indentation.
     let body = check_body(check, style);
