@@ -3,7 +3,7 @@
 //! does not compile, a program that panics, one that runs past the timeout), so that a class
 //! summary, Gradescope's statistics and a CSV compare like with like.
 
-use crate::support::{copy_tree, harness, root};
+use crate::support::{copy_tree, harness, root, walk};
 use std::path::{Path, PathBuf};
 
 /// The course's exercises, from the course itself (a new exercise is covered by its file).
@@ -42,19 +42,6 @@ fn solution_copy(exercise: &str, mode: &str) -> PathBuf {
         }
     }
     dir
-}
-
-fn walk(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap().flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            out.extend(walk(&path));
-        } else {
-            out.push(path);
-        }
-    }
-    out
 }
 
 /// Puts `line` first in `fn main()`'s body.

@@ -6,7 +6,7 @@
 //! workspace's target directory (`CARGO_TARGET_DIR`), so wgpu is never rebuilt: the edition's
 //! grader sources are the workspace's, copied unchanged (`dev check` holds it to that).
 
-use crate::support::{copy_tree, harness, harness_with_env, root};
+use crate::support::{copy_tree, harness, harness_with_env, root, walk};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -15,19 +15,6 @@ fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn walk(dir: &Path) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap().flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            files.extend(walk(&path));
-        } else {
-            files.push(path);
-        }
-    }
-    files
 }
 
 /// The target directory the workspace's builds use.

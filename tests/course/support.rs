@@ -229,7 +229,8 @@ pub fn listing(dir: &Path) -> Vec<(PathBuf, u64, std::time::SystemTime)> {
     files
 }
 
-fn walk(dir: &Path) -> Vec<PathBuf> {
+/// Every file under `dir`, recursively (folders left out).
+pub fn walk(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap().flatten() {
         let path = entry.path();
