@@ -173,20 +173,10 @@ fn content_key(
     hash.update(exercise_id.as_bytes());
     // The framework's sources, and the shared shaders it compiles in with include_str!.
     let mut framework = vec![workspace.headless().join("Cargo.toml")];
-    let mut pending = vec![
+    framework.extend(files_under(vec![
         workspace.headless().join("src"),
         workspace.root.join("shaders"),
-    ];
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir)?.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else {
-                framework.push(path);
-            }
-        }
-    }
+    ])?);
     framework.sort();
     framework.push(workspace.root.join("Cargo.lock"));
     // Paths are hashed relative to the workspace, so that the same course checked out elsewhere
@@ -208,6 +198,23 @@ fn content_key(
         .take(12)
         .map(|b| format!("{b:02x}"))
         .collect())
+}
+
+/// Every file under `dirs`, recursively (folders left out), in no particular order: what the
+/// framework's content keys hash (here and in `sandbox.rs`).
+pub(crate) fn files_under(mut pending: Vec<PathBuf>) -> std::io::Result<Vec<PathBuf>> {
+    let mut files = Vec::new();
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir)?.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                files.push(path);
+            }
+        }
+    }
+    Ok(files)
 }
 
 /// Keeps a built executable under its content key, with its warnings beside it. A hard link

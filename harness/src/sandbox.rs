@@ -486,17 +486,10 @@ fn framework_key(workspace: &Workspace, manifest: &str) -> anyhow::Result<String
         workspace.root.join("Cargo.lock"),
         workspace.root.join("Cargo.toml"),
     ];
-    let mut pending = vec![workspace.headless(), workspace.root.join("shaders")];
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir)?.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else {
-                files.push(path);
-            }
-        }
-    }
+    files.extend(crate::cargo_build::files_under(vec![
+        workspace.headless(),
+        workspace.root.join("shaders"),
+    ])?);
     files.sort();
     for path in files {
         // Relative paths: the same course reached through links has the same key.

@@ -16,7 +16,7 @@ use super::{Page, Row, ScenePictures, Shot};
 use crate::diff::html::escape;
 use crate::diff::shell::{self, Scripts};
 use crate::render::style::Style;
-use crate::render::text::{check_body, fmt_points};
+use crate::render::text::{check_body, fmt_points, points};
 use crate::report::{CheckResult, GradeReport, Verdict};
 use std::fmt::Write;
 
@@ -125,18 +125,6 @@ fn mark(verdict: Verdict) -> (&'static str, &'static str, &'static str) {
         Verdict::Pass => ("✓", "passed", "pass"),
         Verdict::Fail => ("✗", "failed", "fail"),
         Verdict::Skipped => ("–", "skipped", "skipped"),
-    }
-}
-
-fn points(check: &CheckResult) -> String {
-    if check.max_score > 0.0 {
-        format!(
-            " [{}/{}]",
-            fmt_points(check.score),
-            fmt_points(check.max_score)
-        )
-    } else {
-        String::new()
     }
 }
 

@@ -98,15 +98,7 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style, with_body: 
         Verdict::Fail => style.bad("✗"),
         Verdict::Skipped => style.dim("-"),
     };
-    let points = if check.max_score > 0.0 {
-        format!(
-            " [{}/{}]",
-            fmt_points(check.score),
-            fmt_points(check.max_score)
-        )
-    } else {
-        String::new()
-    };
+    let points = points(check);
     let status = if check.bonus && !check.passed {
         format!(" {}", style.dim(&format!("({})", bonus_status(check))))
     } else {
@@ -181,6 +173,19 @@ pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
         );
     }
     body
+}
+
+/// A check's points as its heading shows them, " [3/10]"; nothing for a 0-point gate.
+pub(crate) fn points(check: &CheckResult) -> String {
+    if check.max_score > 0.0 {
+        format!(
+            " [{}/{}]",
+            fmt_points(check.score),
+            fmt_points(check.max_score)
+        )
+    } else {
+        String::new()
+    }
 }
 
 /// Points without a needless ".0".
