@@ -175,6 +175,11 @@ enum Command {
         /// Only the CPU figures (SSIM, particle reference): no GPU, no child processes.
         #[arg(long)]
         cpu_only: bool,
+        /// Only the figures of the GPU adapter and the warm course: the ex5 solution's steps,
+        /// `check/ex5/solution` and `check/all`. Needs no cargo once the solutions are built,
+        /// so it runs on a machine that has only the binaries (a real GPU's, with --adapter).
+        #[arg(long, conflicts_with = "cpu_only")]
+        gpu_only: bool,
         /// Only the sandbox's cost per child (sandbox/*).
         #[arg(long)]
         sandbox_only: bool,
@@ -477,6 +482,7 @@ fn run() -> ExitCode {
             runs,
             batch,
             cpu_only,
+            gpu_only,
             sandbox_only,
             render,
         } => commands::bench::run(&commands::bench::BenchOptions {
@@ -485,6 +491,7 @@ fn run() -> ExitCode {
             runs: runs.max(1),
             batch: batch.max(1),
             cpu_only,
+            gpu_only,
             sandbox_only,
             check: render.options(),
         }),

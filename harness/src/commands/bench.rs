@@ -231,6 +231,8 @@ pub struct BenchOptions {
     pub batch: usize,
     /// Only the CPU figures (SSIM, particles): no GPU, no child processes.
     pub cpu_only: bool,
+    /// Only the GPU adapter's figures and the warm course (no cargo, no CPU SSIM).
+    pub gpu_only: bool,
     /// Only the sandbox's figures (`sandbox/*`, bench/sandbox.rs).
     pub sandbox_only: bool,
     /// How scenes render (adapter, timeout).
@@ -266,12 +268,29 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
     }
     progress(&context.line());
     let mut figures = context.figures("context");
-    figures.extend(ssim::figures(&ssim::SIZES, 5, &progress));
     let sizes = [10_000, 1_000_003];
-    progress("CPU particle reference");
-    figures.extend(particles(&sizes));
     let mut failure = None;
-    if !options.cpu_only {
+    if options.gpu_only {
+        progress("ex5 solution's steps on the GPU adapter");
+        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 2] = [
+            &|| gpu_particles(&sizes, options.steps, &options.check),
+            &|| end_to_end::course_figures(options.runs, &progress),
+        ];
+        for step in steps {
+            match step() {
+                Ok(f) => figures.extend(f),
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            }
+        }
+    } else {
+        figures.extend(ssim::figures(&ssim::SIZES, 5, &progress));
+        progress("CPU particle reference");
+        figures.extend(particles(&sizes));
+    }
+    if !options.cpu_only && !options.gpu_only {
         progress("ex5 solution's steps on the GPU adapter");
         let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 5] = [
             &|| gpu_particles(&sizes, options.steps, &options.check),
