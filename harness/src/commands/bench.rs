@@ -269,37 +269,36 @@ pub fn run(options: &BenchOptions) -> std::process::ExitCode {
     progress(&context.line());
     let mut figures = context.figures("context");
     let sizes = [10_000, 1_000_003];
-    let mut failure = None;
-    if options.gpu_only {
-        progress("ex5 solution's steps on the GPU adapter");
-        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 2] = [
-            &|| gpu_particles(&sizes, options.steps, &options.check),
-            &|| end_to_end::course_figures(options.runs, &progress),
-        ];
-        for step in steps {
-            match step() {
-                Ok(f) => figures.extend(f),
-                Err(e) => {
-                    failure = Some(e);
-                    break;
-                }
-            }
-        }
-    } else {
+    if !options.gpu_only {
         figures.extend(ssim::figures(&ssim::SIZES, 5, &progress));
         progress("CPU particle reference");
         figures.extend(particles(&sizes));
     }
-    if !options.cpu_only && !options.gpu_only {
+    // The steps that run child processes on the adapter, in order; the first failure stops
+    // them (the figures so far are still printed). `--gpu-only` keeps those that need no cargo.
+    type Step<'a> = (bool, &'a dyn Fn() -> anyhow::Result<Vec<BenchFigure>>);
+    let steps: [Step; 5] = [
+        (true, &|| {
+            gpu_particles(&sizes, options.steps, &options.check)
+        }),
+        (false, &|| sandbox::figures(&progress)),
+        (false, &|| {
+            end_to_end::check_figures(options.runs, &progress)
+        }),
+        (true, &|| {
+            end_to_end::course_figures(options.runs, &progress)
+        }),
+        (false, &|| {
+            end_to_end::batch_figures(options.batch, &progress)
+        }),
+    ];
+    let mut failure = None;
+    if !options.cpu_only {
         progress("ex5 solution's steps on the GPU adapter");
-        let steps: [&dyn Fn() -> anyhow::Result<Vec<BenchFigure>>; 5] = [
-            &|| gpu_particles(&sizes, options.steps, &options.check),
-            &|| sandbox::figures(&progress),
-            &|| end_to_end::check_figures(options.runs, &progress),
-            &|| end_to_end::course_figures(options.runs, &progress),
-            &|| end_to_end::batch_figures(options.batch, &progress),
-        ];
-        for step in steps {
+        for (_, step) in steps
+            .iter()
+            .filter(|(no_cargo, _)| *no_cargo || !options.gpu_only)
+        {
             match step() {
                 Ok(f) => figures.extend(f),
                 Err(e) => {
