@@ -42,16 +42,8 @@ pub struct Fixture {
     #[serde(default)]
     pub embed_references: bool,
     #[serde(default)]
-    pub edit: Vec<Edit>,
+    pub edit: Vec<harness::fixture::Edit>,
     pub expect: Expect,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Edit {
-    pub file: String,
-    pub find: String,
-    pub replace: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -151,68 +143,19 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
             .unwrap_or_else(|e| panic!("{}: {e}", fixture_dir.display())),
     )
     .unwrap_or_else(|e| panic!("{}/fixture.toml: {e}", fixture_dir.display()));
-    let base = match fixture.base.as_str() {
-        "solution" => root().join("solutions").join(exercise),
-        "stub" => root().join("exercises").join(exercise),
-        other => panic!("{name}: unknown base {other}"),
-    };
     // A folder per call: tests run in parallel and may use the same fixture.
     static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = std::env::temp_dir()
         .join("shader-kata-fixtures")
         .join(format!("{exercise}-{name}-{call}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    // src/ and every shader of the exercise.
-    std::fs::create_dir_all(dir.join("src")).unwrap();
-    copy_tree(&base.join("src"), &dir.join("src"));
-    for entry in std::fs::read_dir(&base).unwrap().flatten() {
-        let path = entry.path();
-        if path.extension().is_some_and(|e| e == "wgsl") {
-            std::fs::copy(&path, dir.join(entry.file_name())).unwrap();
-        }
-    }
-    // A student's copy has no solution markers: strip them, so that fixtures (and the line
-    // numbers in their snapshots) are what a student who wrote the solution would submit.
-    if fixture.base == "solution" {
-        for path in walk(&dir) {
-            if path.extension().is_some_and(|e| e == "rs" || e == "wgsl") {
-                let text = std::fs::read_to_string(&path).unwrap();
-                std::fs::write(&path, harness::markers::strip(&text)).unwrap();
-            }
-        }
-    }
-    for entry in walk(&fixture_dir) {
-        let relative = entry.strip_prefix(&fixture_dir).unwrap();
-        if relative != Path::new("fixture.toml") {
-            let dest = dir.join(relative);
-            std::fs::create_dir_all(dest.parent().unwrap()).unwrap();
-            std::fs::copy(&entry, dest).unwrap();
-        }
-    }
-    if fixture.embed_references {
-        for entry in std::fs::read_dir(root().join("reference").join(exercise))
-            .unwrap()
-            .flatten()
-        {
-            let path = entry.path();
-            let image = image::open(&path).unwrap().to_rgba8();
-            let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-            std::fs::write(dir.join("src").join(format!("{stem}.rgba")), image.as_raw()).unwrap();
-        }
-    }
-    for edit in &fixture.edit {
-        let path = dir.join(&edit.file);
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(
-            text.contains(&edit.find),
-            "fixture {exercise}/{name}: {} does not contain {:?}; update the fixture",
-            edit.file,
-            edit.find
-        );
-        std::fs::write(&path, text.replacen(&edit.find, &edit.replace, 1)).unwrap();
-    }
+    let recipe = harness::fixture::Recipe {
+        base: &fixture.base,
+        embed_references: fixture.embed_references,
+        edits: &fixture.edit,
+    };
+    harness::fixture::write(&root(), exercise, &fixture_dir, recipe, &dir)
+        .unwrap_or_else(|e| panic!("fixture {exercise}/{name}: {e:#}"));
     (dir, fixture)
 }
 

@@ -20,15 +20,8 @@ struct Fixture {
     #[serde(default)]
     embed_references: bool,
     #[serde(default)]
-    edit: Vec<Edit>,
+    edit: Vec<crate::fixture::Edit>,
     expect: Expect,
-}
-
-#[derive(Debug, Deserialize)]
-struct Edit {
-    file: String,
-    find: String,
-    replace: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -109,7 +102,7 @@ pub fn ssim_scenes(exercise: &ExerciseSpec) -> Vec<SceneSpec> {
         .collect()
 }
 
-/// Writes a fixture's submission into `dir` (emptied first): its base, its files, its edits.
+/// Writes a fixture's submission into `dir`, as the course tests do (`crate::fixture`).
 fn materialise(
     workspace: &Workspace,
     exercise: &str,
@@ -119,56 +112,13 @@ fn materialise(
     let toml_path = fixture_dir.join("fixture.toml");
     let fixture: Fixture = toml::from_str(&std::fs::read_to_string(&toml_path)?)
         .with_context(|| toml_path.display().to_string())?;
-    let base = match fixture.base.as_str() {
-        "stub" => workspace.exercises().join(exercise),
-        _ => workspace.solutions().join(exercise),
+    let recipe = crate::fixture::Recipe {
+        base: &fixture.base,
+        embed_references: fixture.embed_references,
+        edits: &fixture.edit,
     };
-    let _ = std::fs::remove_dir_all(dir);
-    copy_tree(&base.join("src"), &dir.join("src"))?;
-    for entry in std::fs::read_dir(&base)?.flatten() {
-        if entry.path().extension().is_some_and(|e| e == "wgsl") {
-            std::fs::copy(entry.path(), dir.join(entry.file_name()))?;
-        }
-    }
-    copy_tree(fixture_dir, dir)?;
-    let _ = std::fs::remove_file(dir.join("fixture.toml"));
-    if fixture.embed_references {
-        for entry in std::fs::read_dir(workspace.reference().join(exercise))?.flatten() {
-            let image = image::open(entry.path())?.to_rgba8();
-            let stem = entry
-                .path()
-                .file_stem()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .into_owned();
-            std::fs::write(dir.join("src").join(format!("{stem}.rgba")), image.as_raw())?;
-        }
-    }
-    for edit in &fixture.edit {
-        let path = dir.join(&edit.file);
-        let text = std::fs::read_to_string(&path)?;
-        anyhow::ensure!(
-            text.contains(&edit.find),
-            "fixture {}: {} no longer contains the text its edit replaces; update the fixture",
-            fixture_dir.display(),
-            edit.file
-        );
-        std::fs::write(&path, text.replacen(&edit.find, &edit.replace, 1))?;
-    }
+    crate::fixture::write(&workspace.root, exercise, fixture_dir, recipe, dir)?;
     Ok(fixture)
-}
-
-fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(to)?;
-    for entry in std::fs::read_dir(from)?.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            copy_tree(&path, &to.join(entry.file_name()))?;
-        } else {
-            std::fs::copy(&path, to.join(entry.file_name()))?;
-        }
-    }
-    Ok(())
 }
 
 /// A submission to build: its name, folder, labels and whether it copies the references.
