@@ -5,7 +5,7 @@ use crate::check_id::CheckId;
 use crate::compare::{colour, picture};
 use crate::course::{CompareMode, DiagnosisFamily, ExerciseSpec, SceneSpec};
 use crate::diagnostic::{Diagnostic, Severity};
-use crate::plan::{self, Plan, Stage};
+use crate::plan::{self, Plan};
 use crate::reference::References;
 use crate::report::{Artifact, CheckResult, GradeReport, Timings, Verdict};
 use crate::submission::{SourceFile, Submission};
@@ -231,83 +231,49 @@ pub fn check_keeping(
     // The plan fixes every check and its points before anything runs; the stages below fill
     // them in, and any check a stage did not reach says why (`plan.rs`).
     let plan = Plan::new(exercise, &scenes);
-    let mut checks = Vec::new();
-    let mut not_run: Vec<(Stage, String)> = Vec::new();
     let mut timings = Timings::default();
-    let (files, missing) = submission.read(exercise);
-    let files_ok = missing.is_empty();
-    checks.push(files_check(exercise, submission, missing));
-    if !files_ok {
-        let why = "Not run: files are missing (see above).".to_string();
-        for stage in [Stage::Shaders, Stage::Build, Stage::Scenes] {
-            not_run.push((stage, why.clone()));
-        }
-    }
-
-    let blocking = if files_ok {
-        shader_checks(exercise, &files, &mut checks)
-    } else {
-        None
-    };
-    let build = if files_ok {
-        let outcome =
-            cargo_build::build(workspace, &exercise.id, submission, &files, options.quiet)?;
-        timings.build_ms = outcome.duration.as_millis() as u64;
-        checks.push(build_check(&outcome));
-        outcome.binary
-    } else {
-        None
-    };
+    // Files, shaders and build: the path every command takes (`engine.rs`), which also says
+    // what a stage that stops the run means.
+    let crate::engine::Prepared {
+        mut checks,
+        files,
+        build_time,
+        executable,
+    } = crate::engine::prepare(workspace, exercise, submission, options)?;
+    timings.build_ms = build_time.as_millis() as u64;
 
     let mut adapter = None;
     let mut kept = None;
-    match (build, &blocking) {
-        (Some(binary), None) => {
-            let key = output_label(workspace, exercise, submission);
-            let rendered = run_scenes(
-                workspace, exercise, submission, &binary, &key, &scenes, options,
-            )?;
-            timings.run_ms = rendered.duration.as_millis() as u64;
-            adapter = rendered.adapter.clone();
-            let out_dir = workspace.kata().join("out").join(&key);
-            let mut scene_checks = grade_scenes(
-                workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
-            )?;
-            // Nothing drawn: the source tells a culled triangle from one at w = 0.
-            crate::compare::clues::refine(&mut scene_checks, &files);
-            // A wgpu error that an interface mismatch reported above predicts is not explained
-            // again in every scene.
-            let interface = checks
-                .iter()
-                .find(|c| matches!(c.name, CheckId::Interface(_)) && c.verdict == Verdict::Fail)
-                .map(|c| c.title.clone());
-            checks.extend(
-                scene_checks
-                    .into_iter()
-                    .map(|c| blamed_on_interface(c, interface.as_deref())),
-            );
-            kept = Some(Outputs {
-                scenes,
-                images: rendered.images,
-                expected,
-            });
-        }
-        (_, blocking) if files_ok => {
-            let why = match blocking {
-                Some(why) => why.clone(),
-                None => "Not run: the Rust code does not build (see above).".to_string(),
-            };
-            not_run.push((Stage::Scenes, why));
-        }
-        _ => {}
-    }
-    let checks = plan.assemble(checks, |stage| {
-        not_run
+    if let Ok(executable) = &executable {
+        let rendered = executable.run(workspace, exercise, &scenes, options)?;
+        timings.run_ms = rendered.duration.as_millis() as u64;
+        adapter = rendered.adapter.clone();
+        let out_dir = workspace.kata().join("out").join(executable.label());
+        let mut scene_checks = grade_scenes(
+            workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
+        )?;
+        // Nothing drawn: the source tells a culled triangle from one at w = 0.
+        crate::compare::clues::refine(&mut scene_checks, &files);
+        // A wgpu error that an interface mismatch reported above predicts is not explained
+        // again in every scene.
+        let interface = checks
             .iter()
-            .find(|(s, _)| *s == stage)
-            .map(|(_, why)| why.clone())
-            .unwrap_or_else(|| "Not run.".to_string())
-    })?;
+            .find(|c| matches!(c.name, CheckId::Interface(_)) && c.verdict == Verdict::Fail)
+            .map(|c| c.title.clone());
+        checks.extend(
+            scene_checks
+                .into_iter()
+                .map(|c| blamed_on_interface(c, interface.as_deref())),
+        );
+        kept = Some(Outputs {
+            scenes,
+            images: rendered.images,
+            expected,
+        });
+    }
+    // A check no stage filled is not run, for the reason of the stage that stopped the run.
+    let stopped = executable.as_ref().err();
+    let checks = plan.assemble(checks, |stage| crate::engine::not_run(stopped, stage))?;
     timings.total_ms = started.elapsed().as_millis() as u64;
     let mut report = GradeReport::new(
         &exercise.id,
@@ -323,7 +289,7 @@ pub fn check_keeping(
     Ok((report, kept))
 }
 
-fn files_check(
+pub(crate) fn files_check(
     exercise: &ExerciseSpec,
     submission: &Submission,
     missing: Vec<Diagnostic>,
@@ -482,7 +448,7 @@ pub fn shader_checks(
     blocking
 }
 
-fn build_check(outcome: &BuildOutcome) -> CheckResult {
+pub(crate) fn build_check(outcome: &BuildOutcome) -> CheckResult {
     let seconds = outcome.duration.as_secs_f64();
     let mut check = plan::build();
     check = if outcome.binary.is_some() && outcome.cached {
@@ -1188,6 +1154,119 @@ pub fn output_label(
             exercise.id,
             cargo_build::stage_key(&exercise.id, dir)
         )
+    }
+}
+
+#[cfg(test)]
+mod stage_tests {
+    //! The gates `check` fills through `engine.rs`, and what the plan says of the checks after
+    //! a gate that stopped the run.
+    use super::*;
+    use crate::course::Course;
+
+    fn outcome(
+        diagnostics: Vec<Diagnostic>,
+        binary: bool,
+        cargo_error: Option<&str>,
+    ) -> BuildOutcome {
+        BuildOutcome {
+            binary: binary.then(|| std::path::PathBuf::from("/nonexistent/kata-ex2")),
+            diagnostics,
+            cargo_error: cargo_error.map(str::to_string),
+            duration: Duration::from_millis(2_400),
+            cached: false,
+        }
+    }
+
+    #[test]
+    fn a_build_check_names_the_first_compiler_error_and_where_it_is() {
+        let warning = Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error("unused variable `x`")
+        };
+        let first = Diagnostic::error("mismatched types").at(
+            "exercises/ex2/src/main.rs",
+            Some(12),
+            Some(5),
+        );
+        let second = Diagnostic::error("cannot find value `y`");
+        let check = build_check(&outcome(vec![warning, first, second], false, None));
+        assert_eq!(check.verdict, Verdict::Fail);
+        assert_eq!(
+            check.message,
+            "The Rust code does not compile: 2 error(s); the first is `mismatched types` at \
+             exercises/ex2/src/main.rs:12:5."
+        );
+        assert_eq!(check.diagnosis.as_deref(), Some("compile_error"));
+        assert_eq!(
+            check.diagnostics.len(),
+            3,
+            "every diagnostic is kept for the report"
+        );
+
+        let cargo = build_check(&outcome(
+            Vec::new(),
+            false,
+            Some("error: failed to parse manifest"),
+        ));
+        assert_eq!(cargo.verdict, Verdict::Fail);
+        assert!(
+            cargo.message.ends_with("error: failed to parse manifest"),
+            "{}",
+            cargo.message
+        );
+
+        assert!(build_check(&outcome(Vec::new(), true, None))
+            .message
+            .contains("2.4 s"));
+        let cached = BuildOutcome {
+            cached: true,
+            ..outcome(Vec::new(), true, None)
+        };
+        assert!(build_check(&cached)
+            .message
+            .starts_with("Unchanged since it last built"));
+    }
+
+    #[test]
+    fn missing_files_leave_every_later_check_not_run_with_one_reason() {
+        let course = Course::load().unwrap();
+        let ex2 = course.exercise("ex2").unwrap();
+        let workspace = Workspace::locate();
+        let references = References::open(&workspace.reference()).unwrap();
+        let dir = std::env::temp_dir().join(format!("kata-grade-empty-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let submission = Submission::at(&workspace, &dir);
+        let options = CheckOptions {
+            adapter: AdapterChoice::Lavapipe,
+            timeout: Duration::from_secs(60),
+            quiet: true,
+            hidden_seed: None,
+            limits: Default::default(),
+        };
+        let report = check(&workspace, ex2, &submission, &references, &options).unwrap();
+        let stopped = crate::engine::prepare(&workspace, ex2, &submission, &options)
+            .unwrap()
+            .executable
+            .unwrap_err();
+        let _ = std::fs::remove_dir_all(&dir);
+        // The plan's checks, all of them, whatever stopped the run.
+        let planned: Vec<String> = Plan::new(ex2, &ex2.scenes)
+            .ids()
+            .map(ToString::to_string)
+            .collect();
+        let ids: Vec<String> = report.checks.iter().map(|c| c.name.to_string()).collect();
+        assert_eq!(ids, planned);
+        // The files check says what the engine's stage failure says; every later check points
+        // at it with the one reason.
+        assert_eq!(report.checks[0].message, stopped.to_string());
+        for later in &report.checks[1..] {
+            assert_eq!(later.verdict, Verdict::Skipped, "{}", later.name);
+            assert_eq!(later.message, stopped.not_run(), "{}", later.name);
+        }
+        assert_eq!(report.timings.build_ms, 0);
+        assert!(!report.passed);
     }
 }
 

@@ -5,13 +5,13 @@
 //! The seed comes from `--hidden-seed S` or `KATA_HIDDEN_SEED`; the same seed always derives
 //! the same scenes, so a class graded in several CI jobs is graded alike.
 
-use crate::cargo_build;
 use crate::course::{ExerciseSpec, SceneSpec};
-use crate::grade::{self, CheckOptions};
+use crate::engine;
+use crate::grade::CheckOptions;
 use crate::particles::initial::SplitMix64;
 use crate::submission::Submission;
 use crate::workspace::Workspace;
-use anyhow::{bail, Context};
+use anyhow::bail;
 use image::RgbaImage;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -146,36 +146,23 @@ fn render_solution(
         );
     }
     let solution = Submission::at(workspace, &workspace.solutions().join(&exercise.id));
-    let (files, missing) = solution.read(exercise);
-    if let Some(d) = missing.first() {
-        bail!("hidden variants need the solution: {}", d.message);
-    }
-    let build = cargo_build::build(workspace, &exercise.id, &solution, &files, true)?;
-    let binary = build.binary.with_context(|| {
-        format!(
-            "hidden variants need the solution, and solutions/{} does not build",
+    // The solution's build is the grader's business, not the student's: no progress lines.
+    let quiet = CheckOptions {
+        quiet: true,
+        ..options.clone()
+    };
+    let why = |what: &dyn std::fmt::Display| {
+        anyhow::anyhow!(
+            "hidden variants are rendered by the solution, and solutions/{} failed: {what}",
             exercise.id
         )
-    })?;
-    let key = grade::output_label(workspace, exercise, &solution);
-    let rendered = grade::run_scenes(
-        workspace, exercise, &solution, &binary, &key, scenes, options,
-    )?;
-    scenes
-        .iter()
-        .zip(rendered.images)
-        .map(|(scene, image)| {
-            image.map(|o| o.image).map_err(|check| {
-                anyhow::anyhow!(
-                    "the solution failed hidden scene {} ({}x{}): {}",
-                    scene.name,
-                    scene.width,
-                    scene.height,
-                    check.message
-                )
-            })
-        })
-        .collect()
+    };
+    let rendered = engine::render(workspace, exercise, &solution, scenes, &quiet)?
+        .map_err(|stopped| why(&stopped))?;
+    let outputs = rendered
+        .every_scene(scenes)
+        .map_err(|failed| why(&failed))?;
+    Ok(outputs.into_iter().map(|o| o.image).collect())
 }
 
 #[cfg(test)]

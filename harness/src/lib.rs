@@ -11,6 +11,7 @@ pub mod contain;
 pub mod course;
 pub mod diagnostic;
 pub mod diff;
+pub mod engine;
 pub mod gpu_errors;
 pub mod grade;
 pub mod hidden;

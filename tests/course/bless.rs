@@ -114,3 +114,47 @@ fn a_changed_reference_is_shown_and_written_only_with_yes() {
         "the solution's render is the committed reference again"
     );
 }
+
+#[test]
+fn a_solution_that_does_not_build_is_refused_in_the_words_of_check() {
+    let workspace = scratch_workspace("bless-broken");
+    // This workspace's own solutions, one of them broken; the rest still link to this one.
+    let solutions = workspace.join("solutions");
+    std::fs::remove_file(&solutions).unwrap();
+    copy_dir(&root().join("solutions"), &solutions);
+    let main = solutions.join("ex1/src/main.rs");
+    let mut text = std::fs::read_to_string(&main).unwrap();
+    text.push_str("\nfn broken() -> u32 {\n    \"not a number\"\n}\n");
+    std::fs::write(&main, text).unwrap();
+    let before = std::fs::read(workspace.join("reference/manifest.json")).unwrap();
+
+    let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
+    let checked = harness_with_env(
+        &["check", "ex1", "--solution", "--format", "json", "-q"],
+        &env,
+    );
+    assert_eq!(checked.code(), 1, "{}", checked.explain());
+    let build = crate::support::check(&checked.json(), "build")["message"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        build.starts_with("The Rust code does not compile: "),
+        "{build}"
+    );
+
+    // One build-and-run path (engine.rs): bless stops at the same stage, with check's message.
+    let run = bless(&workspace, &["--yes"]);
+    assert_eq!(run.code(), 2, "a harness failure: {}", run.explain());
+    let stderr = String::from_utf8_lossy(&run.output.stderr).into_owned();
+    assert!(
+        stderr.contains(&format!("cannot bless ex1: {build}")),
+        "bless gives check's reason ({build}): {}",
+        run.explain()
+    );
+    assert_eq!(
+        std::fs::read(workspace.join("reference/manifest.json")).unwrap(),
+        before,
+        "nothing written"
+    );
+}

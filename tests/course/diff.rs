@@ -2,7 +2,7 @@
 //! opened in a real headless browser.
 
 use crate::browser;
-use crate::support::{harness, listing, materialise, root};
+use crate::support::{check, harness, listing, materialise, root};
 use std::path::PathBuf;
 
 /// Runs `diff` and returns the exit code, the report's path and its text.
@@ -105,6 +105,31 @@ fn a_diff_report_is_written_even_when_the_submission_does_not_build() {
     assert_eq!(code, 1, "{}", run.explain());
     assert!(html.contains("does not compile"), "{}", run.explain());
     assert!(html.contains("let device = gpu.device;"), "the Rust diff");
+    // One build-and-run path (engine.rs): the report says what `check` says of the build.
+    let checked = harness(&[
+        "check",
+        "ex2",
+        "--submission",
+        dir.to_str().unwrap(),
+        "--format",
+        "json",
+        "-q",
+    ]);
+    assert_eq!(checked.code(), 1, "{}", checked.explain());
+    let build = check(&checked.json(), "build")["message"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        build.starts_with("The Rust code does not compile: "),
+        "{build}"
+    );
+    let escaped = harness::diff::html::escape(&build);
+    assert!(
+        html.contains(&format!("The submission was not run: {escaped}")),
+        "the diff report gives check's reason ({build}): {}",
+        run.explain()
+    );
     assert_loads(&path, &html, 1);
 }
 

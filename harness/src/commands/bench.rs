@@ -327,11 +327,14 @@ pub fn gpu_particles(
     let exercise = course.exercise("ex5")?;
     let solution =
         crate::submission::Submission::at(&workspace, &workspace.solutions().join("ex5"));
-    let (files, _) = solution.read(exercise);
-    let build = crate::cargo_build::build(&workspace, "ex5", &solution, &files, true)?;
-    let binary = build
-        .binary
-        .ok_or_else(|| anyhow::anyhow!("solutions/ex5 does not build"))?;
+    // Built the way `check` builds it (`engine.rs`), once for every run timed below.
+    let quiet = crate::grade::CheckOptions {
+        quiet: true,
+        ..options.clone()
+    };
+    let executable = crate::engine::prepare(&workspace, exercise, &solution, &quiet)?
+        .executable
+        .map_err(|stopped| anyhow::anyhow!("solutions/ex5 cannot be timed: {stopped}"))?;
     let scene = |count: usize, steps: u32| SceneSpec {
         name: format!("bench-{count}-{steps}"),
         width: 64,
@@ -365,13 +368,14 @@ pub fn gpu_particles(
     for &count in sizes {
         let seconds = |n: u32| -> anyhow::Result<f64> {
             let scenes = [scene(count, n)];
-            let key = format!("bench-ex5-{count}-{n}");
             let runs: Vec<f64> = (0..3)
                 .map(|_| {
-                    crate::grade::run_scenes(
-                        &workspace, exercise, &solution, &binary, &key, &scenes, options,
-                    )
-                    .map(|r| r.duration.as_secs_f64())
+                    let rendered = executable.run(&workspace, exercise, &scenes, options)?;
+                    // A run that stopped early would time nothing.
+                    if let Some(failed) = rendered.first_failure(&scenes) {
+                        anyhow::bail!("solutions/ex5 cannot be timed: {failed}");
+                    }
+                    Ok(rendered.duration.as_secs_f64())
                 })
                 .collect::<anyhow::Result<_>>()?;
             Ok(median(runs))

@@ -6,17 +6,15 @@
 //! rerun with `--yes`. Nothing else ever writes `reference/`.
 
 use super::{harness_failure, NOT_PASSED, PASSED};
-use crate::cargo_build;
 use crate::course::{CompareMode, Course};
-use crate::diagnostic::Severity;
 use crate::diff::{heatmap, DiffReport, Picture, SceneDiff};
+use crate::engine;
 use crate::grade::{self, CheckOptions};
 use crate::reference::{relative_path, sha256_hex, ReferenceEntry, References, MANIFEST_FILE};
 use crate::render::Format;
 use crate::submission::Submission;
-use crate::wgsl;
 use crate::workspace::Workspace;
-use anyhow::{bail, Context};
+use anyhow::Context;
 use headless::protocol::AdapterReport;
 use image::RgbaImage;
 use std::io::{BufRead, IsTerminal, Write};
@@ -96,35 +94,6 @@ fn preview(
     for id in exercises {
         let exercise = course.exercise(id)?;
         let submission = Submission::at(workspace, &workspace.solutions().join(id));
-        let (files, missing) = submission.read(exercise);
-        if let Some(d) = missing.first() {
-            bail!("cannot bless {id}: {}", d.message);
-        }
-        for file in files.iter().filter(|f| f.relative.ends_with(".wgsl")) {
-            let outcome = wgsl::check_wgsl(&file.display, &file.bytes);
-            if let Some(d) = outcome
-                .diagnostics
-                .iter()
-                .find(|d| d.severity == Severity::Error)
-            {
-                bail!(
-                    "cannot bless {id}: {} is invalid: {}",
-                    file.display,
-                    d.message
-                );
-            }
-        }
-        let build = cargo_build::build(workspace, id, &submission, &files, options.quiet)?;
-        let Some(binary) = build.binary else {
-            let first = build
-                .diagnostics
-                .first()
-                .map(|d| d.rendered.clone())
-                .or(build.cargo_error)
-                .unwrap_or_default();
-            bail!("cannot bless {id}: the solution does not build:\n{first}");
-        };
-        let key = grade::output_label(workspace, exercise, &submission);
         // A chain's passes are blessed from the chained run: these are the references the
         // isolated passes are fed when grading.
         let chained: Vec<_> = exercise
@@ -136,17 +105,13 @@ fn preview(
                 s
             })
             .collect();
-        let rendered = grade::run_scenes(
-            workspace,
-            exercise,
-            &submission,
-            &binary,
-            &key,
-            &chained,
-            options,
-        )?;
+        // The path `check` takes (`engine.rs`): a solution that stops at a stage stops for the
+        // reason `check --solution` gives.
+        let rendered = engine::render(workspace, exercise, &submission, &chained, options)?
+            .map_err(|stopped| anyhow::anyhow!("cannot bless {id}: {stopped:#}"))?;
         let adapter = rendered
             .adapter
+            .clone()
             .context("the solution's run reported no adapter")?;
         // The scenes' fingerprint is part of what a bless records: a changed or unrecorded one
         // is a change to write even when every image is the same.
@@ -161,18 +126,16 @@ fn preview(
             }
             None => false,
         };
+        // Every scene must render, particle scenes too (graded from the submission's own
+        // buffer, they have no reference image).
+        let outputs = rendered
+            .every_scene(&chained)
+            .map_err(|failed| anyhow::anyhow!("cannot bless {id}: {failed}"))?;
         let mut scenes = Vec::new();
-        for (scene, image) in exercise.scenes.iter().zip(rendered.images) {
-            // Particle scenes are graded from the submission's own buffer: no reference image.
+        for (scene, output) in exercise.scenes.iter().zip(outputs) {
             if scene.compare == CompareMode::Points {
-                image.map_err(|check| {
-                    anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
-                })?;
                 continue;
             }
-            let output = image.map_err(|check| {
-                anyhow::anyhow!("cannot bless {id}/{}: {}", scene.name, check.message)
-            })?;
             let mut images = stage_images(scene, &output)?;
             images.push((scene.name.clone(), output.image));
             for (name, image) in images {

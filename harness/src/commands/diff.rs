@@ -8,18 +8,16 @@
 //! the report (no adapter, a tampered reference, a solution that does not render).
 
 use super::{harness_failure, NOT_PASSED, PASSED};
-use crate::cargo_build;
 use crate::commands::dev::layout::list_exercise;
 use crate::course::{CompareMode, Course, ExerciseSpec, SceneSpec};
-use crate::diagnostic::Severity;
 use crate::diff::{buffers, heatmap, html, source, DiffReport, Picture, SceneDiff};
-use crate::grade::{self, CheckOptions, Rendered};
+use crate::grade::{self, CheckOptions};
+use crate::metric;
 use crate::reference::References;
 use crate::render::Format;
 use crate::report::{CheckResult, Verdict};
 use crate::submission::Submission;
 use crate::workspace::Workspace;
-use crate::{metric, wgsl};
 use anyhow::{bail, Context};
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
@@ -67,7 +65,12 @@ fn diff(
     if !options.quiet {
         eprintln!("rendering {}…", solution.display);
     }
-    let solution_render = match render(&workspace, exercise, &solution, options)? {
+    // Both folders take the path `check` takes (`engine.rs`), so a submission that stops at a
+    // stage stops there for the reason its report gives.
+    let render = |folder: &Submission| {
+        crate::engine::render(&workspace, exercise, folder, &exercise.scenes, options)
+    };
+    let solution_render = match render(&solution)? {
         Ok(r) => r,
         Err(why) => bail!(
             "the solution of {id} does not render, so there is nothing to compare with: {why} \
@@ -77,7 +80,7 @@ fn diff(
     if !options.quiet {
         eprintln!("rendering {}…", submission.display);
     }
-    let submission_render = render(&workspace, exercise, &submission, options)?;
+    let submission_render = render(&submission)?;
     let label = grade::output_label(&workspace, exercise, &submission);
     let work = workspace
         .kata()
@@ -118,7 +121,9 @@ fn diff(
                 .iter()
                 .enumerate()
                 .map(|(i, scene)| {
-                    let not_run = Err(Box::new(crate::plan::scene_image(scene).fail(why.clone())));
+                    let not_run = Err(Box::new(
+                        crate::plan::scene_image(scene).fail(why.to_string()),
+                    ));
                     let mut d = scene_diff(
                         scene,
                         &not_run,
@@ -173,60 +178,6 @@ pub fn write(workspace: &Workspace, name: &str, report: &DiffReport) -> anyhow::
         .with_context(|| format!("writing {}", partial.display()))?;
     std::fs::rename(&partial, &path).with_context(|| format!("writing {}", path.display()))?;
     Ok(path)
-}
-
-/// Builds and runs a folder on every scene of the exercise. The inner `Err` is the folder's
-/// fault (missing files, invalid WGSL, a build error), in words.
-pub fn render(
-    workspace: &Workspace,
-    exercise: &ExerciseSpec,
-    submission: &Submission,
-    options: &CheckOptions,
-) -> anyhow::Result<Result<Rendered, String>> {
-    let (files, missing) = submission.read(exercise);
-    if !missing.is_empty() {
-        let what: Vec<String> = missing.iter().map(|d| d.message.clone()).collect();
-        return Ok(Err(format!("{}.", what.join("; "))));
-    }
-    for file in files.iter().filter(|f| f.relative.ends_with(".wgsl")) {
-        let outcome = wgsl::check_wgsl(&file.display, &file.bytes);
-        if let Some(d) = outcome
-            .diagnostics
-            .iter()
-            .find(|d| d.severity == Severity::Error)
-        {
-            let at = d.position().map(|p| format!(" at {p}")).unwrap_or_default();
-            return Ok(Err(format!(
-                "{} is invalid WGSL{at}: {}",
-                file.display, d.message
-            )));
-        }
-    }
-    let build = cargo_build::build(workspace, &exercise.id, submission, &files, true)?;
-    let Some(binary) = build.binary else {
-        let first = build
-            .diagnostics
-            .iter()
-            .find(|d| d.severity == Severity::Error)
-            .map(|d| {
-                let at = d.position().map(|p| format!(" at {p}")).unwrap_or_default();
-                format!("`{}`{at}", d.message)
-            })
-            .or(build.cargo_error)
-            .unwrap_or_default();
-        return Ok(Err(format!("the Rust code does not compile: {first}")));
-    };
-    let key = grade::output_label(workspace, exercise, submission);
-    let rendered = grade::run_scenes(
-        workspace,
-        exercise,
-        submission,
-        &binary,
-        &format!("{key}-diff"),
-        &exercise.scenes,
-        options,
-    )?;
-    Ok(Ok(rendered))
 }
 
 /// The checks of `grade_scenes`, one group per scene (each scene check opens a group).

@@ -52,7 +52,7 @@ fn write_report(options: &TradeoffOptions) -> anyhow::Result<PathBuf> {
     println!("# {}", super::bench::Context::now().line());
     let workspace = Workspace::locate();
     let course = Course::load()?;
-    let built = samples::build_all(&workspace, &course, &progress)?;
+    let built = samples::build_all(&workspace, &course, &options.check, &progress)?;
     let samples = samples::samples(&workspace, &course, &built, &options.check, &progress)?;
     anyhow::ensure!(
         !samples.is_empty(),

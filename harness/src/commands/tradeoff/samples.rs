@@ -4,6 +4,7 @@
 //! fixture says it must get. The actual images are kept under target/kata/tradeoff/.
 
 use crate::course::{CompareMode, Course, ExerciseSpec, SceneSpec};
+use crate::engine::{self, Executable};
 use crate::grade::CheckOptions;
 use crate::reference::References;
 use crate::submission::Submission;
@@ -62,10 +63,8 @@ pub struct Built {
     pub exercise: String,
     /// `solution`, or the fixture's name.
     pub source: String,
-    /// The folder.
-    pub submission: Submission,
-    /// Its executable.
-    pub binary: PathBuf,
+    /// Its executable (`engine.rs`), run once per set of scenes.
+    pub executable: Executable,
     /// Scene name to whether it must pass.
     pub labels: Vec<(String, bool)>,
     /// A cheat that copies the committed references: it passes at the scenes' own sizes
@@ -174,13 +173,20 @@ fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
 /// A submission to build: its name, folder, labels and whether it copies the references.
 type Source = (String, PathBuf, Vec<(String, bool)>, bool);
 
-/// Builds the solution and every labelling fixture of each exercise with SSIM scenes.
-/// Fixtures that do not build are left out (and said so on stderr).
+/// Builds the solution and every labelling fixture of each exercise with SSIM scenes, the way
+/// `check` does (`engine.rs`). Fixtures that stop before their scenes run are left out (and
+/// said so on stderr, with the reason `check` would give).
 pub fn build_all(
     workspace: &Workspace,
     course: &Course,
+    options: &CheckOptions,
     progress: &dyn Fn(&str),
 ) -> anyhow::Result<Vec<Built>> {
+    // The report has its own progress lines.
+    let quiet = CheckOptions {
+        quiet: true,
+        ..options.clone()
+    };
     let mut out = Vec::new();
     let scratch = std::env::temp_dir().join(format!("shader-kata-tradeoff-{}", std::process::id()));
     for exercise in &course.exercises {
@@ -223,18 +229,15 @@ pub fn build_all(
         for (source, dir, labels, copies_references) in sources {
             progress(&format!("building {id}/{source}"));
             let submission = Submission::at(workspace, &dir);
-            let (files, _) = submission.read(exercise);
-            let build = crate::cargo_build::build(workspace, id, &submission, &files, true)?;
-            match build.binary {
-                Some(binary) => out.push(Built {
+            match engine::prepare(workspace, exercise, &submission, &quiet)?.executable {
+                Ok(executable) => out.push(Built {
                     exercise: id.clone(),
                     source,
-                    submission,
-                    binary,
+                    executable,
                     labels,
                     copies_references,
                 }),
-                None => eprintln!("tradeoff: {id}/{source} does not build; left out"),
+                Err(stopped) => eprintln!("tradeoff: {id}/{source} left out: {stopped}"),
             }
         }
     }
@@ -251,16 +254,7 @@ pub fn render(
     options: &CheckOptions,
 ) -> anyhow::Result<(Vec<(String, RgbaImage)>, f64)> {
     let exercise = course.exercise(&built.exercise)?;
-    let key = format!("tradeoff-{}-{}", built.exercise, built.source);
-    let rendered = crate::grade::run_scenes(
-        workspace,
-        exercise,
-        &built.submission,
-        &built.binary,
-        &key,
-        scenes,
-        options,
-    )?;
+    let rendered = built.executable.run(workspace, exercise, scenes, options)?;
     let images = scenes
         .iter()
         .zip(rendered.images)
