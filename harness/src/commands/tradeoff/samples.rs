@@ -129,6 +129,11 @@ fn materialise(
             std::fs::copy(entry.path(), dir.join(entry.file_name()))?;
         }
     }
+    // As the course tests materialise it (tests/course/support.rs): a student's copy has no
+    // solution markers, and the fixtures' edits are written against that text.
+    if fixture.base != "stub" {
+        strip_markers(dir)?;
+    }
     copy_tree(fixture_dir, dir)?;
     let _ = std::fs::remove_file(dir.join("fixture.toml"));
     if fixture.embed_references {
@@ -155,6 +160,20 @@ fn materialise(
         std::fs::write(&path, text.replacen(&edit.find, &edit.replace, 1))?;
     }
     Ok(fixture)
+}
+
+/// Removes the `kata:solution` marker lines from every Rust and WGSL file under `dir`.
+fn strip_markers(dir: &Path) -> anyhow::Result<()> {
+    for entry in std::fs::read_dir(dir)?.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            strip_markers(&path)?;
+        } else if path.extension().is_some_and(|e| e == "rs" || e == "wgsl") {
+            let text = std::fs::read_to_string(&path)?;
+            std::fs::write(&path, crate::markers::strip(&text))?;
+        }
+    }
+    Ok(())
 }
 
 fn copy_tree(from: &Path, to: &Path) -> anyhow::Result<()> {
