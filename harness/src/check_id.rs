@@ -266,4 +266,67 @@ mod tests {
             assert!(e.contains(says), "{text}: {e}");
         }
     }
+
+    /// The registry (crates/diagnosis) names checks by these kinds: a typo there would let no
+    /// check carry the code.
+    #[test]
+    fn the_diagnosis_registry_names_real_check_kinds() {
+        for code in kata_diagnosis::Diagnosis::ALL {
+            for kind in code.kinds() {
+                assert!(KINDS.contains(kind), "`{code}` names check kind `{kind}`");
+            }
+        }
+    }
+
+    /// Every fixture's expectation (tests/fixtures/EX/NAME/fixture.toml): its diagnosis is a
+    /// code, and one that its check's kind may carry. Read statically, so it costs no grading;
+    /// the grading itself asserts the same in `CheckResult::diagnose` (debug builds).
+    #[test]
+    fn each_fixture_expects_a_diagnosis_its_check_may_carry() {
+        #[derive(serde::Deserialize)]
+        struct Fixture {
+            expect: Expect,
+        }
+        #[derive(serde::Deserialize)]
+        struct Expect {
+            check: Option<String>,
+            diagnosis: Option<String>,
+        }
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures");
+        let mut seen = 0;
+        for exercise in std::fs::read_dir(&root).unwrap() {
+            let exercise = exercise.unwrap().path();
+            let Ok(fixtures) = std::fs::read_dir(&exercise) else {
+                continue;
+            };
+            for fixture in fixtures {
+                let path = fixture.unwrap().path().join("fixture.toml");
+                let Ok(text) = std::fs::read_to_string(&path) else {
+                    continue;
+                };
+                let f: Fixture =
+                    toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                let (Some(check), Some(code)) = (f.expect.check, f.expect.diagnosis) else {
+                    continue;
+                };
+                let check: CheckId = check
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                let code: kata_diagnosis::Diagnosis = code
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                assert!(
+                    code.may_come_from(check.kind()),
+                    "{}: check {check} cannot carry `{code}`; the registry lists it for {:?}",
+                    path.display(),
+                    code.kinds()
+                );
+                seen += 1;
+            }
+        }
+        assert!(
+            seen > 50,
+            "only {seen} fixtures with a diagnosis were found"
+        );
+    }
 }

@@ -7,6 +7,7 @@ use crate::course::{CompareMode, DiagnosisFamily, ExerciseSpec, SceneSpec};
 use crate::diagnostic::{Diagnostic, Severity};
 use crate::plan::{self, Plan, Stage};
 use crate::reference::References;
+use crate::report::Diagnosis;
 use crate::report::{Artifact, CheckResult, GradeReport, Timings, Verdict};
 use crate::submission::{SourceFile, Submission};
 use crate::workspace::Workspace;
@@ -431,7 +432,7 @@ pub fn shader_checks(
                         .join("; ");
                     let mut entry = entry
                         .fail(format!("{message}."))
-                        .diagnose("entry_point_missing");
+                        .diagnose(Diagnosis::EntryPointMissing);
                     entry.diagnostics = found;
                     entry
                 }
@@ -470,7 +471,7 @@ pub fn shader_checks(
                             ));
                             let mut guard = guard
                                 .fail(format!("{}.", d.message))
-                                .diagnose("missing_length_guard");
+                                .diagnose(Diagnosis::MissingLengthGuard);
                             guard.diagnostics = vec![d];
                             guard
                         }
@@ -508,7 +509,7 @@ fn build_check(outcome: &BuildOutcome) -> CheckResult {
                 "The Rust code does not compile: {errors} error(s); the first is `{}`{at}.",
                 first.message
             ))
-            .diagnose("compile_error")
+            .diagnose(Diagnosis::CompileError)
             .hint("Fix the first error first: later ones often follow from it.")
     } else {
         check.fail(format!(
@@ -549,7 +550,7 @@ fn scene_image(
             let mut check = if message.starts_with("not yet implemented") {
                 check
                     .fail(format!("Your code stopped at a TODO at {at}: {message}."))
-                    .diagnose("todo")
+                    .diagnose(Diagnosis::Todo)
                     .hint("Replace the todo!() with your code; the TODO comments above it say what to write.")
             } else if let Some(denied) =
                 crate::sandbox::explain_panic(message, Some(&submission_root()))
@@ -559,11 +560,11 @@ fn scene_image(
                     .fail(format!(
                         "Your code panicked at {at}: {denied}. It said: {message}."
                     ))
-                    .diagnose("sandbox_denied")
+                    .diagnose(Diagnosis::SandboxDenied)
             } else {
                 check
                     .fail(format!("Your code panicked at {at}: {message}."))
-                    .diagnose("panicked")
+                    .diagnose(Diagnosis::Panicked)
             };
             check.diagnostics = gpu_diagnostics(gpu_errors);
             (Err(Box::new(with_limit(check, run))), none())
@@ -620,7 +621,7 @@ fn gpu_failure(check: CheckResult, gpu_errors: &[String]) -> CheckResult {
         .fail(format!(
             "wgpu refused to build or draw this scene: {said}{more}.{wgpu}"
         ))
-        .diagnose("gpu_validation_error");
+        .diagnose(Diagnosis::GpuValidationError);
     if shown.len() > 1 {
         check = check.hint(
             "Fix the first error first: each one above names the call and the object (by its label) that is wrong.",
@@ -682,7 +683,7 @@ fn read_image(
         Box::new(
             check
                 .fail(format!("The scene's output is malformed: {e}."))
-                .diagnose("malformed_output"),
+                .diagnose(Diagnosis::MalformedOutput),
         )
     })
 }
@@ -694,7 +695,7 @@ fn with_limit(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
     match &run.limit_hit {
         Some(limit) => {
             let mut check = check
-                .diagnose("limit")
+                .diagnose(Diagnosis::Limit)
                 .hint("Look for memory allocated in a loop (a Vec that grows every frame, a buffer made per scene) or a file written without end.");
             check.message = format!(
                 "Your program ran into {limit}; this is the likely cause of: {}",
@@ -724,14 +725,14 @@ fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
                 "Your program ran longer than {:.0} s and was stopped before this scene finished.",
                 run.duration.as_secs_f64()
             ))
-            .diagnose("timeout")
+            .diagnose(Diagnosis::Timeout)
             .hint("Look for a loop that never ends, in Rust or in the shader, or a wait on a buffer that is never mapped.");
     } else if let Some(limit) = &run.limit_hit {
         return check
             .fail(format!(
                 "Your program was stopped by {limit}, before this scene finished."
             ))
-            .diagnose("limit")
+            .diagnose(Diagnosis::Limit)
             .hint("Look for memory allocated in a loop (a Vec that grows every frame, a buffer made per scene) or a file written without end.");
     } else if let Some(e) = &run.response_error {
         e.clone()
@@ -741,7 +742,7 @@ fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
             None => "Your program stopped before this scene finished.".to_string(),
         }
     };
-    let mut check = check.fail(why).diagnose("crashed");
+    let mut check = check.fail(why).diagnose(Diagnosis::Crashed);
     if !tail.is_empty() {
         check
             .message
@@ -919,7 +920,7 @@ pub fn grade_scenes(
 /// one (ex5's wrong bounce axis fails every particle scene alike) keeps its own figures but
 /// points at the first for the explanation, instead of repeating it.
 fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
-    let mut first: Vec<(&'static str, String, Vec<String>, String)> = Vec::new();
+    let mut first: Vec<(&'static str, Diagnosis, Vec<String>, String)> = Vec::new();
     for check in &mut checks {
         let (Verdict::Fail, Some(code)) = (check.verdict, check.diagnosis.clone()) else {
             continue;
@@ -962,7 +963,7 @@ fn blamed_on_interface(mut check: CheckResult, interface: Option<&str>) -> Check
     let Some(title) = interface else {
         return check;
     };
-    if check.diagnosis.as_deref() != Some("gpu_validation_error") {
+    if check.diagnosis != Some(Diagnosis::GpuValidationError) {
         return check;
     }
     let wgpu = check
@@ -982,7 +983,7 @@ fn blamed_on_interface(mut check: CheckResult, interface: Option<&str>) -> Check
 /// becomes one line naming that scene, instead of the same explanation again.
 fn once(check: &CheckResult, scene: &SceneSpec, said: &mut Vec<(String, String)>) -> CheckResult {
     let mut check = check.clone();
-    if check.diagnosis.as_deref() != Some("gpu_validation_error") {
+    if check.diagnosis != Some(Diagnosis::GpuValidationError) {
         return check;
     }
     let signature = check
@@ -1044,7 +1045,7 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         "The final image of the chain {chain} differs from the reference: {score}, needs {needs} (SSIM of the drawn area). {why}"
     ));
     check.hints = vec![hint];
-    check.diagnosis = Some("chain_differs".to_string());
+    check.set_diagnosis(Diagnosis::ChainDiffers);
     check
 }
 
@@ -1100,7 +1101,7 @@ fn grade_stages(
                     checks.push(
                         check
                             .fail(format!("The pass's output is malformed: {e}."))
-                            .diagnose("malformed_output"),
+                            .diagnose(Diagnosis::MalformedOutput),
                     );
                     continue;
                 }

@@ -3,6 +3,7 @@
 use crate::check_id::CheckId;
 use crate::diagnostic::Diagnostic;
 use headless::protocol::AdapterReport;
+pub use kata_diagnosis::Diagnosis;
 use serde::{Deserialize, Serialize};
 
 /// Bumped when the JSON shape changes incompatibly; documented in ARCHITECTURE.md.
@@ -48,7 +49,7 @@ pub struct CheckResult {
     /// One paragraph of feedback: what was measured and, on failure, what is wrong.
     pub message: String,
     /// A machine-readable name for the mistake found, e.g. `channels_swapped`, when one was.
-    pub diagnosis: Option<String>,
+    pub diagnosis: Option<Diagnosis>,
     /// What to try next.
     pub hints: Vec<String>,
     /// Findings in the student's files, with locations.
@@ -124,10 +125,22 @@ impl CheckResult {
         self
     }
 
-    /// Names the mistake found.
-    pub fn diagnose(mut self, code: &str) -> Self {
-        self.diagnosis = Some(code.to_string());
+    /// Names the mistake found. A code the registry does not list for this check's kind is a
+    /// bug in the grader (a debug build panics; the fixtures and unit tests run debug builds).
+    pub fn diagnose(mut self, code: Diagnosis) -> Self {
+        self.set_diagnosis(code);
         self
+    }
+
+    /// [`CheckResult::diagnose`] for a check held by reference.
+    pub fn set_diagnosis(&mut self, code: Diagnosis) {
+        debug_assert!(
+            code.may_come_from(self.name.kind()),
+            "check {} cannot carry diagnosis `{code}`: the registry (crates/diagnosis) lists it for {:?}",
+            self.name,
+            code.kinds()
+        );
+        self.diagnosis = Some(code);
     }
 
     /// Adds a hint.

@@ -5,7 +5,7 @@ use crate::course::{SceneSpec, SimulationMode, SimulationSpec};
 use crate::particles::initial::{seeded, HardCase};
 use crate::particles::policy::{check_run, Comparison, Policy};
 use crate::particles::stepper::Simulation;
-use crate::report::CheckResult;
+use crate::report::{CheckResult, Diagnosis};
 use anyhow::{bail, Context};
 use headless::Particle;
 use std::collections::BTreeMap;
@@ -124,7 +124,7 @@ pub fn grade(
         if bytes.len() % size != 0 {
             return check
                 .fail(format!("The particle buffer after step {step} has {} bytes, not a whole number of 16-byte particles.", bytes.len()))
-                .diagnose("wrong_count")
+                .diagnose(Diagnosis::WrongCount)
                 .hint("Create the particle buffer from the `particles` that `new` receives \
                        (bytemuck::cast_slice(particles)), 16 bytes per particle, and return \
                        that buffer from particle_buffer.");
@@ -270,27 +270,27 @@ pub fn float(value: f32) -> String {
 }
 
 /// The diagnosis code of a cause, as reports and fixtures name it.
-fn cause_code(cause: &crate::particles::causes::Cause) -> &'static str {
+fn cause_code(cause: &crate::particles::causes::Cause) -> Diagnosis {
     use crate::particles::causes::Cause;
     match cause {
-        Cause::WrongCount { .. } => "wrong_count",
-        Cause::NonFinite { .. } => "not_finite",
-        Cause::NotMoved { .. } => "not_moved",
-        Cause::DtScaled { factor, .. } if (*factor - 2.0).abs() < 0.05 => "dt_twice",
+        Cause::WrongCount { .. } => Diagnosis::WrongCount,
+        Cause::NonFinite { .. } => Diagnosis::NotFinite,
+        Cause::NotMoved { .. } => Diagnosis::NotMoved,
+        Cause::DtScaled { factor, .. } if (*factor - 2.0).abs() < 0.05 => Diagnosis::DtTwice,
         Cause::DtScaled { factor, inverse_dt }
             if (*factor - inverse_dt).abs() < 0.05 * inverse_dt =>
         {
-            "dt_ignored"
+            Diagnosis::DtIgnored
         }
-        Cause::DtScaled { .. } => "dt_scaled",
-        Cause::TailUntouched { .. } => "dispatch_rounded_down",
-        Cause::LastParticleOnly { .. } => "missing_length_guard",
-        Cause::LeavesBox { .. } => "no_clamp",
-        Cause::NotNegated { .. } => "bounce_wrong_sign",
-        Cause::SwappedAxes { .. } => "bounce_wrong_axis",
-        Cause::NegatesBoth { .. } => "bounce_negates_both",
-        Cause::NegatedWithoutWall { .. } => "bounce_without_wall",
-        Cause::EffectMissing { .. } => "effect_missing",
+        Cause::DtScaled { .. } => Diagnosis::DtScaled,
+        Cause::TailUntouched { .. } => Diagnosis::DispatchRoundedDown,
+        Cause::LastParticleOnly { .. } => Diagnosis::MissingLengthGuard,
+        Cause::LeavesBox { .. } => Diagnosis::NoClamp,
+        Cause::NotNegated { .. } => Diagnosis::BounceWrongSign,
+        Cause::SwappedAxes { .. } => Diagnosis::BounceWrongAxis,
+        Cause::NegatesBoth { .. } => Diagnosis::BounceNegatesBoth,
+        Cause::NegatedWithoutWall { .. } => Diagnosis::BounceWithoutWall,
+        Cause::EffectMissing { .. } => Diagnosis::EffectMissing,
     }
 }
 

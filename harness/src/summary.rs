@@ -52,8 +52,8 @@ pub struct CheckRow {
     pub score: f64,
     /// Points available.
     pub max_score: f64,
-    /// The mistake found, if any.
-    pub diagnosis: Option<String>,
+    /// The mistake found, if any (a code another harness version wrote loads as it was).
+    pub diagnosis: Option<crate::report::Diagnosis>,
     /// A hidden-variant check.
     pub hidden: bool,
 }
@@ -139,7 +139,7 @@ impl Summary {
                     verdict,
                     &c.score.to_string(),
                     &c.max_score.to_string(),
-                    c.diagnosis.as_deref().unwrap_or(""),
+                    c.diagnosis.as_ref().map_or("", |d| d.as_str()),
                     &c.hidden.to_string(),
                 ]));
             }

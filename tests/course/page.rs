@@ -202,7 +202,10 @@ fn a_failed_ex2_page_shows_the_report_and_each_image_where_it_says() {
         .iter()
         .find(|c| c.name == "scene:triangle")
         .unwrap();
-    assert_eq!(scene.diagnosis.as_deref(), Some("channels_swapped"));
+    assert_eq!(
+        scene.diagnosis,
+        Some(harness::report::Diagnosis::ChannelsSwapped)
+    );
     // The scene's section says failed, in words, with the text report's hint.
     let section = &html[html.find("id=\"scene-triangle\"").unwrap()..];
     assert!(section.contains("✗</span> scene triangle (256x256) <span class=\"word fail\">failed"));

@@ -266,7 +266,7 @@ fn print_table(summary: &Summary) {
                     .checks
                     .iter()
                     .filter(|c| c.verdict == crate::report::Verdict::Fail)
-                    .map(|c| c.diagnosis.as_deref().unwrap_or(c.name.as_str()))
+                    .map(|c| c.diagnosis.as_ref().map_or(c.name.as_str(), |d| d.as_str()))
                     .collect();
                 format!("not passed: {}", failed.join(", "))
             }

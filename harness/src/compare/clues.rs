@@ -5,19 +5,20 @@
 //! `vec4f(..., w)` literal); anything else leaves the image's diagnosis as it was.
 
 use crate::report::CheckResult;
+use crate::report::Diagnosis;
 use crate::submission::SourceFile;
 
 /// A more specific cause for `nothing_drawn`: (code, why, hint).
-type Clue = (&'static str, String, String);
+type Clue = (Diagnosis, String, String);
 
 /// Refines every `nothing_drawn` check in `checks` with the source's evidence.
 pub fn refine(checks: &mut [CheckResult], files: &[SourceFile]) {
     let Some(clue) = find(files) else { return };
     for check in checks
         .iter_mut()
-        .filter(|c| c.diagnosis.as_deref() == Some("nothing_drawn"))
+        .filter(|c| c.diagnosis == Some(Diagnosis::NothingDrawn))
     {
-        check.diagnosis = Some(clue.0.to_string());
+        check.set_diagnosis(clue.0.clone());
         check.message = format!("{} {}", check.message, clue.1);
         check.hints = vec![clue.2.clone()];
     }
@@ -29,7 +30,7 @@ pub fn find(files: &[SourceFile]) -> Option<Clue> {
     for f in files.iter().filter(|f| f.relative.ends_with(".wgsl")) {
         if let Some(line) = w_zero_line(&text(f)) {
             return Some((
-                "w_zero",
+                Diagnosis::WZero,
                 format!(
                     "{}:{line} writes the clip position with w = 0.0: the GPU divides x, y and z \
                      by w, so every vertex is at infinity and nothing is drawn.",
@@ -165,7 +166,7 @@ fn culled(source: &str, display: &str) -> Option<Clue> {
             "List the vertices counter-clockwise (top, bottom-left, bottom-right), as the \
              course does, with front_face Ccw and cull_mode Some(Face::Back)."
         };
-        return Some(("culled", why, hint.to_string()));
+        return Some((Diagnosis::Culled, why, hint.to_string()));
     }
     None
 }
@@ -196,7 +197,7 @@ cull_mode: Some(wgpu::Face::Back),";
         let zero = "    out.clip_position = vec4f(in.position, 0.0); // oops";
         assert_eq!(
             find(&[file("shader.wgsl", zero), file("src/main.rs", RUST)]).map(|c| c.0),
-            Some("w_zero")
+            Some(Diagnosis::WZero)
         );
         assert_eq!(
             find(&[file("shader.wgsl", fine), file("src/main.rs", RUST)]),
@@ -204,7 +205,7 @@ cull_mode: Some(wgpu::Face::Back),";
         );
         let cw = RUST.replace("FrontFace::Ccw", "FrontFace::Cw");
         let clue = find(&[file("shader.wgsl", fine), file("src/main.rs", &cw)]).unwrap();
-        assert_eq!(clue.0, "culled");
+        assert_eq!(clue.0, Diagnosis::Culled);
         assert!(clue.1.contains("front_face is Cw"), "{}", clue.1);
         let swapped = RUST
             .replace("[-0.5, -0.5, 0.0]", "[X]")

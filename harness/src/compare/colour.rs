@@ -3,7 +3,7 @@
 
 use super::diagnose::{channel_permutation, Permutation};
 use super::{close, fraction_not, rgb};
-use crate::report::CheckResult;
+use crate::report::{CheckResult, Diagnosis};
 use image::RgbaImage;
 
 /// Largest share of pixels allowed to differ from the top-left one in a "uniform" image.
@@ -51,7 +51,7 @@ pub fn grade(
                 rgb(a),
                 rgb(e)
             ))
-            .diagnose("not_uniform")
+            .diagnose(Diagnosis::NotUniform)
             .hint(
                 "Exercise 1 needs no draw call: a render pass whose load op is Clear does it all.",
             );
@@ -62,7 +62,7 @@ pub fn grade(
                 "The target is still transparent black, rgb(0, 0, 0) with alpha 0: nothing cleared \
                  it.",
             )
-            .diagnose("nothing_rendered")
+            .diagnose(Diagnosis::NothingRendered)
             .hint(
                 "Begin a render pass on target.view with `load: wgpu::LoadOp::Clear(...)` and \
                  `store: wgpu::StoreOp::Store`, then submit the encoder with gpu.queue.submit.",
@@ -90,7 +90,7 @@ pub fn grade(
                 rgb(e),
                 clear(e3)
             ))
-            .diagnose("srgb_encoded_twice")
+            .diagnose(Diagnosis::SrgbEncodedTwice)
             .hint(format!(
                 "Clear with {} directly, without converting them. (On an Rgba8UnormSrgb target \
                  the GPU would encode them itself and you would see this same washed-out {}.)",
@@ -107,7 +107,7 @@ pub fn grade(
                 rgb(a),
                 rgb(e)
             ))
-            .diagnose("srgb_decoded")
+            .diagnose(Diagnosis::SrgbDecoded)
             .hint(format!(
                 "Clear with the sRGB values {} as the course does.",
                 clear(e3)
@@ -124,7 +124,7 @@ pub fn grade(
             clear(e3),
             clear(a3)
         ))
-        .diagnose("wrong_colour")
+        .diagnose(Diagnosis::WrongColour)
         .hint("wgpu::Color takes r, g, b, a from 0.0 to 1.0: divide 0-255 values by 255.")
 }
 
@@ -141,7 +141,7 @@ fn swapped(
             rgb(e),
             p.describe()
         ))
-        .diagnose("channels_swapped")
+        .diagnose(Diagnosis::ChannelsSwapped)
         .hint("wgpu::Color's fields are r, g, b, a in that order.")
 }
 
@@ -153,7 +153,7 @@ mod tests {
         RgbaImage::from_pixel(64, 64, image::Rgba(c))
     }
 
-    fn verdict(actual: [u8; 4]) -> (bool, Option<String>) {
+    fn verdict(actual: [u8; 4]) -> (bool, Option<Diagnosis>) {
         let r = grade(
             CheckResult::new("scene:clear", "clear", 10.0),
             &solid(actual),
@@ -175,20 +175,17 @@ mod tests {
     fn each_mistake_gets_its_diagnosis() {
         assert_eq!(verdict([100, 149, 237, 255]), (true, None));
         assert_eq!(verdict([101, 148, 237, 255]), (true, None));
-        assert_eq!(verdict([0, 0, 0, 0]).1.as_deref(), Some("nothing_rendered"));
+        assert_eq!(verdict([0, 0, 0, 0]).1, Some(Diagnosis::NothingRendered));
         assert_eq!(
-            verdict([168, 201, 245, 255]).1.as_deref(),
-            Some("srgb_encoded_twice")
+            verdict([168, 201, 245, 255]).1,
+            Some(Diagnosis::SrgbEncodedTwice)
         );
+        assert_eq!(verdict([32, 76, 216, 255]).1, Some(Diagnosis::SrgbDecoded));
         assert_eq!(
-            verdict([32, 76, 216, 255]).1.as_deref(),
-            Some("srgb_decoded")
+            verdict([237, 149, 100, 255]).1,
+            Some(Diagnosis::ChannelsSwapped)
         );
-        assert_eq!(
-            verdict([237, 149, 100, 255]).1.as_deref(),
-            Some("channels_swapped")
-        );
-        assert_eq!(verdict([255, 0, 0, 255]).1.as_deref(), Some("wrong_colour"));
+        assert_eq!(verdict([255, 0, 0, 255]).1, Some(Diagnosis::WrongColour));
     }
 
     #[test]
@@ -203,6 +200,6 @@ mod tests {
             &solid([100, 149, 237, 255]),
             2,
         );
-        assert_eq!(r.diagnosis.as_deref(), Some("not_uniform"));
+        assert_eq!(r.diagnosis, Some(Diagnosis::NotUniform));
     }
 }

@@ -8,6 +8,7 @@
 
 use crate::course::SceneSpec;
 use crate::report::CheckResult;
+use crate::report::Diagnosis;
 
 /// The course's call, `make_checkerboard(256, 256, 32)`: width, height, cell size.
 pub const COURSE_CHECKERBOARD: (u32, u32, u32) = (256, 256, 32);
@@ -60,7 +61,7 @@ pub fn make_checkerboard(width: u32, height: u32, cell_size: u32) -> Vec<u8> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Finding {
     /// The diagnosis code.
-    pub code: &'static str,
+    pub code: Diagnosis,
     /// What is wrong, in the course's terms.
     pub message: String,
     /// What to try.
@@ -74,7 +75,7 @@ fn grade_checkerboard(check: CheckResult, bytes: Option<&[u8]>) -> CheckResult {
                 "Your code gave no `checkerboard` output: the grader cannot see what \
                  make_checkerboard returned.",
             )
-            .diagnose("output_missing")
+            .diagnose(Diagnosis::OutputMissing)
             .hint(
                 "Keep the bytes make_checkerboard(256, 256, 32) returns in your struct (the \
                  stub's `checkerboard` field) and return them from `output` for the name \
@@ -104,7 +105,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
     let call = format!("make_checkerboard({width}, {height}, {cell})");
     if actual.len() != expected.len() {
         return Some(Finding {
-            code: "checkerboard_size",
+            code: Diagnosis::CheckerboardSize,
             message: format!(
                 "{call} returned {} bytes; {width}x{height} RGBA pixels are {} (4 bytes per \
                  pixel). {}",
@@ -128,7 +129,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
         .collect();
     if actual == inverted.as_slice() {
         return Some(Finding {
-            code: "checkerboard_inverted",
+            code: Diagnosis::CheckerboardInverted,
             message: format!(
                 "The light and dark cells are swapped: {DARK} where {LIGHT} belongs. The \
                  top-left cell, (x / cell_size + y / cell_size) even, is the light one. {first}"
@@ -145,7 +146,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
         let transposed = transpose(&expected, width, height);
         if actual == transposed.as_slice() {
             return Some(Finding {
-                code: "checkerboard_transposed",
+                code: Diagnosis::CheckerboardTransposed,
                 message: format!(
                     "Rows and columns are swapped: the bytes go down the columns instead of \
                      along the rows. {first}"
@@ -164,7 +165,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
             ""
         };
         return Some(Finding {
-            code: "checkerboard_cells",
+            code: Diagnosis::CheckerboardCells,
             message: format!(
                 "The cells are {size} pixels wide where the course's are {cell}{swapped}: \
                  {call} gives {}x{} cells of {cell} pixels. {first}",
@@ -190,7 +191,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
             "The colours differ too, and"
         };
         return Some(Finding {
-            code: "checkerboard_alpha",
+            code: Diagnosis::CheckerboardAlpha,
             message: format!(
                 "{colours} {alpha_off} of {} pixels have an alpha other than 255 (the fourth \
                  byte of each pixel). {first}",
@@ -203,7 +204,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
     }
     if let Some((light, dark)) = other_levels(actual, &expected) {
         return Some(Finding {
-            code: "checkerboard_levels",
+            code: Diagnosis::CheckerboardLevels,
             message: format!(
                 "The pattern is right but its greys are {light} and {dark} where the course's \
                  are {LIGHT} and {DARK}. {first}"
@@ -214,7 +215,7 @@ pub fn examine(actual: &[u8], width: u32, height: u32, cell: u32) -> Option<Find
         });
     }
     Some(Finding {
-        code: "checkerboard_differs",
+        code: Diagnosis::CheckerboardDiffers,
         message: format!("The bytes differ from {call}'s. {first}"),
         hint: format!(
             "Compare your make_checkerboard with the course's (section 12, step 4): {LIGHT} \
@@ -366,7 +367,7 @@ mod tests {
     #[test]
     fn a_wrong_length_says_what_size_it_implies() {
         let f = examine(&make_checkerboard(128, 128, 32), 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_size");
+        assert_eq!(f.code, Diagnosis::CheckerboardSize);
         assert!(f.message.contains("128x128 RGBA pixels"), "{}", f.message);
         let rgb: Vec<u8> = course()
             .chunks_exact(4)
@@ -396,7 +397,7 @@ mod tests {
             })
             .collect();
         let f = examine(&inverted, 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_inverted");
+        assert_eq!(f.code, Diagnosis::CheckerboardInverted);
         assert!(
             f.message
                 .contains("First difference at pixel (0, 0): expected rgba(255, 255, 255, 255), got rgba(80, 80, 80, 255)"),
@@ -405,14 +406,14 @@ mod tests {
         );
 
         let f = examine(&make_checkerboard(256, 256, 8), 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_cells");
+        assert_eq!(f.code, Diagnosis::CheckerboardCells);
         assert!(f.message.contains("8 pixels wide"), "{}", f.message);
         assert!(f.message.contains("pixel (8, 0)"), "{}", f.message);
 
         let mut no_alpha = course();
         no_alpha.iter_mut().skip(3).step_by(4).for_each(|a| *a = 0);
         let f = examine(&no_alpha, 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_alpha");
+        assert_eq!(f.code, Diagnosis::CheckerboardAlpha);
         assert!(
             f.message.starts_with("The colours are right"),
             "{}",
@@ -430,7 +431,7 @@ mod tests {
             })
             .collect();
         let f = examine(&dim, 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_levels");
+        assert_eq!(f.code, Diagnosis::CheckerboardLevels);
         assert!(f.message.contains("200 and 80"), "{}", f.message);
     }
 
@@ -441,7 +442,7 @@ mod tests {
         assert_eq!(examine(&square, 256, 256, 32), None);
         let wide = make_checkerboard(64, 32, 8);
         let f = examine(&transpose(&wide, 64, 32), 64, 32, 8).unwrap();
-        assert_eq!(f.code, "checkerboard_transposed");
+        assert_eq!(f.code, Diagnosis::CheckerboardTransposed);
         assert!(
             f.message.contains("First difference at pixel"),
             "{}",
@@ -455,7 +456,7 @@ mod tests {
         let i = (3 * 256 + 40) * 4;
         bytes[i..i + 3].copy_from_slice(&[1, 2, 3]);
         let f = examine(&bytes, 256, 256, 32).unwrap();
-        assert_eq!(f.code, "checkerboard_differs");
+        assert_eq!(f.code, Diagnosis::CheckerboardDiffers);
         assert!(
             f.message
                 .contains("(40, 3): expected rgba(80, 80, 80, 255), got rgba(1, 2, 3, 255)"),

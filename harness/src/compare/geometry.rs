@@ -8,10 +8,11 @@
 
 use super::diagnose::Mask;
 use super::picture::graded_ssim;
+use crate::report::Diagnosis;
 use image::RgbaImage;
 
 /// A diagnosis: its code, what it says, what to try.
-pub type Finding = (&'static str, String, &'static str);
+pub type Finding = (Diagnosis, String, &'static str);
 
 /// The drawn pixels' bounding box: `(min_x, min_y, max_x, max_y)`, inclusive.
 pub fn bounding_box(image: &RgbaImage, background: [u8; 3]) -> Option<(u32, u32, u32, u32)> {
@@ -80,7 +81,7 @@ pub fn diagnose(
     let upside_down = remap(actual, size, background, |x, y| (x, h - 1 - y));
     if passes(&upside_down, expected, background, min_ssim) {
         return Some((
-            "upside_down",
+            Diagnosis::UpsideDown,
             "Turned upside down, your image matches the reference: y is flipped.".into(),
             "Clip space has y pointing up (+1 is the top of the target): check the sign of y in \
              VERTICES and in what vs_main writes to the position.",
@@ -89,7 +90,7 @@ pub fn diagnose(
     let mirrored = remap(actual, size, background, |x, y| (w - 1 - x, y));
     if passes(&mirrored, expected, background, min_ssim) {
         return Some((
-            "mirrored",
+            Diagnosis::Mirrored,
             "Mirrored left to right, your image matches the reference: x is flipped.".into(),
             "Clip space has x pointing right: check the sign of x in VERTICES and in what vs_main \
              writes to the position.",
@@ -98,7 +99,7 @@ pub fn diagnose(
     let turned = remap(actual, size, background, |x, y| (w - 1 - x, h - 1 - y));
     if passes(&turned, expected, background, min_ssim) {
         return Some((
-            "rotated",
+            Diagnosis::Rotated,
             "Turned by 180 degrees, your image matches the reference: both x and y are negated."
                 .into(),
             "Check the signs of both coordinates of the position vs_main writes.",
@@ -111,7 +112,7 @@ pub fn diagnose(
         for (candidate, way) in [(back_cw, "counter-clockwise"), (back_ccw, "clockwise")] {
             if passes(&candidate, expected, background, min_ssim) {
                 return Some((
-                    "rotated",
+                    Diagnosis::Rotated,
                     format!(
                         "Your image is the reference turned a quarter {way}: x and y are swapped \
                          (with one sign changed)."
@@ -137,7 +138,7 @@ pub fn diagnose(
         let back = remap(actual, size, background, |x, y| (x + dx, y + dy));
         if passes(&back, expected, background, mark) {
             return Some((
-                "offset",
+                Diagnosis::Offset,
                 format!(
                     "Your shape is the reference's moved {}: the right size in the wrong place.",
                     describe_shift(dx, dy, size)
@@ -166,7 +167,7 @@ pub fn diagnose(
                 format!("{sx:.2} times as wide and {sy:.2} times as high")
             };
             return Some((
-                "scaled",
+                Diagnosis::Scaled,
                 format!("Your shape is the reference's scaled {factor}: the right shape at the wrong size."),
                 "Something scales the position: check the vertex positions in VERTICES (the course's \
                  triangle spans -0.5..0.5) and that vs_main does not multiply it, or divide by w.",
@@ -224,7 +225,7 @@ mod tests {
         })
     }
 
-    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
+    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<Diagnosis> {
         diagnose(actual, expected, BG, 0.95).map(|f| f.0)
     }
 
@@ -236,12 +237,12 @@ mod tests {
         let mirror = remap(&e, (64, 64), BG, |x, y| (w - 1 - x, y));
         let half = remap(&e, (64, 64), BG, |x, y| (w - 1 - x, h - 1 - y));
         let quarter = remap(&e, (64, 64), BG, |x, y| (y, w - 1 - x));
-        assert_eq!(code(&flip, &e), Some("upside_down"));
-        assert_eq!(code(&mirror, &e), Some("mirrored"));
-        assert_eq!(code(&half, &e), Some("rotated"));
-        assert_eq!(code(&quarter, &e), Some("rotated"));
-        assert_eq!(code(&shape(24, 12, 30), &e), Some("offset"));
-        assert_eq!(code(&shape(24, 20, 15), &e), Some("scaled"));
+        assert_eq!(code(&flip, &e), Some(Diagnosis::UpsideDown));
+        assert_eq!(code(&mirror, &e), Some(Diagnosis::Mirrored));
+        assert_eq!(code(&half, &e), Some(Diagnosis::Rotated));
+        assert_eq!(code(&quarter, &e), Some(Diagnosis::Rotated));
+        assert_eq!(code(&shape(24, 12, 30), &e), Some(Diagnosis::Offset));
+        assert_eq!(code(&shape(24, 20, 15), &e), Some(Diagnosis::Scaled));
         assert_eq!(code(&e, &e), None);
     }
 

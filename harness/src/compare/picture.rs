@@ -5,7 +5,7 @@ use super::diagnose::{Mask, PERMUTATIONS};
 use super::{fraction_not, rgb};
 use crate::metric::region::{drawn_either_grown, region_and_whole_ssim, region_ssim, DRAWN_LEVELS};
 use crate::metric::ssim::{ColourSsim, SsimError};
-use crate::report::CheckResult;
+use crate::report::{CheckResult, Diagnosis};
 use image::RgbaImage;
 
 /// Overlap of drawn pixels above which two shapes count as the same.
@@ -160,7 +160,7 @@ fn explain(
                 "{headline} The target is still transparent black: nothing cleared it or drew \
                  into it."
             ))
-            .diagnose("nothing_rendered")
+            .diagnose(Diagnosis::NothingRendered)
             .hint(
                 "Begin a render pass on target.view (load: Clear, store: Store), draw in it, and \
                  submit the encoder with gpu.queue.submit.",
@@ -181,7 +181,7 @@ fn explain(
                     rgb(bg),
                     stored_in(ctx.target)
                 ))
-                .diagnose("nothing_drawn")
+                .diagnose(Diagnosis::NothingDrawn)
                 .hint(
                     "Check the winding order and cull mode (with front_face Ccw and cull_mode \
                      Back, clockwise triangles are dropped), the vertex layout (stride, offsets, \
@@ -197,7 +197,7 @@ fn explain(
                 rgb(bg),
                 stored_in(ctx.target)
             ))
-            .diagnose("uniform")
+            .diagnose(Diagnosis::Uniform)
             .hint("Check the clear colour of the render pass and that the draw call runs.");
     }
     if let Some((code, why, hint)) = super::texture::diagnose(ctx.texture, actual, expected) {
@@ -214,7 +214,7 @@ fn explain(
                     "{headline} The shape is right but {}.",
                     p.describe()
                 ))
-                .diagnose("channels_swapped")
+                .diagnose(Diagnosis::ChannelsSwapped)
                 .hint(
                     "Check the order of the colour components in VERTICES and in what fs_main \
                      returns (in.color, not in.color.bgr), and the vertex attribute offsets.",
@@ -231,7 +231,7 @@ fn explain(
                     "{headline} Your image is the same as at scene {name}: the triangle does not \
                      move with time."
                 ))
-                .diagnose("ignores_time")
+                .diagnose(Diagnosis::IgnoresTime)
                 .hint(
                     "Write frame.time into the uniform buffer every frame (queue.write_buffer), \
                      bind the group with set_bind_group(0, ...), and use `time` in vs_main. \
@@ -267,7 +267,7 @@ fn explain(
     if drawn.iou(&wanted.mirrored_x()) >= SAME_SHAPE_IOU && direct < SAME_SHAPE_IOU {
         let (code, why, hint) = if ctx.animated {
             (
-                "rotates_wrong_way",
+                Diagnosis::RotatesWrongWay,
                 "The shape is the reference's mirrored left to right: the triangle turns the \
                  wrong way (clockwise).",
                 "The course turns counter-clockwise: x' = x * cos(a) - y * sin(a), y' = x * \
@@ -275,7 +275,7 @@ fn explain(
             )
         } else {
             (
-                "mirrored",
+                Diagnosis::Mirrored,
                 "The shape is the reference's mirrored left to right.",
                 "Check the signs of the x coordinates in VERTICES and in vs_main.",
             )
@@ -290,7 +290,7 @@ fn explain(
             .fail(format!(
                 "{headline} The shape is the reference's upside down."
             ))
-            .diagnose("upside_down")
+            .diagnose(Diagnosis::UpsideDown)
             .hint("Clip space has y pointing up: check the signs of the y coordinates.");
     }
     if direct >= SAME_SHAPE_IOU {
@@ -298,7 +298,7 @@ fn explain(
             .fail(format!(
                 "{headline} The shape is in the right place but its colours are off."
             ))
-            .diagnose("wrong_colours")
+            .diagnose(Diagnosis::WrongColours)
             .hint(
                 "Check the vertex colours, the colour attribute's offset (12) and format \
                  (Float32x3), and that fs_main returns vec4f(in.color, 1.0).",
@@ -309,6 +309,6 @@ fn explain(
             "{headline} The drawn area overlaps the reference's by {:.0}%.",
             direct * 100.0
         ))
-        .diagnose("differs")
+        .diagnose(Diagnosis::Differs)
         .hint("Open the actual, expected and difference images named below side by side.")
 }

@@ -3,7 +3,7 @@
 //! own particle buffer, so it needs no reference image and does not depend on how a GPU rounds
 //! the simulation.
 
-use crate::report::CheckResult;
+use crate::report::{CheckResult, Diagnosis};
 use headless::Particle;
 use image::RgbaImage;
 use std::collections::HashMap;
@@ -137,7 +137,7 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
     if lit.is_empty() && !graded.is_empty() {
         return check
             .fail("Nothing was drawn: the target is one colour.")
-            .diagnose("nothing_drawn")
+            .diagnose(Diagnosis::NothingDrawn)
             .hint(
                 "Draw with topology PointList, the particle buffer as the vertex buffer \
                  (set_vertex_buffer(0, ...)), and draw(0..count, 0..1).",
@@ -151,7 +151,7 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
                 shown_share * 100.0,
                 REQUIRED * 100.0
             ))
-            .diagnose("particles_not_drawn")
+            .diagnose(Diagnosis::ParticlesNotDrawn)
             .hint(
                 "The vertex shader should output vec4f(position, 0.0, 1.0) for each particle; \
                  check the vertex layout (stride 16, Float32x2 at offset 0) and the draw count.",
@@ -164,7 +164,7 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
                 (1.0 - clean_share) * 100.0,
                 (1.0 - REQUIRED) * 100.0
             ))
-            .diagnose("stray_pixels")
+            .diagnose(Diagnosis::StrayPixels)
             .hint(stray_hint(image, bg));
     }
     check.pass(format!(
@@ -204,7 +204,7 @@ mod tests {
             &image,
             &particles,
         );
-        assert_eq!(check.diagnosis.as_deref(), Some("stray_pixels"));
+        assert_eq!(check.diagnosis, Some(Diagnosis::StrayPixels));
         assert!(
             !check.hints.iter().any(|h| h.contains("Clear")),
             "{:?}",

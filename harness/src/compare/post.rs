@@ -9,6 +9,7 @@
 
 use super::picture::graded_ssim;
 use crate::report::CheckResult;
+use crate::report::Diagnosis;
 use image::RgbaImage;
 
 /// The luminance weights of the course's threshold.
@@ -72,7 +73,7 @@ pub fn grade(
             describe(pass),
             difference_summary(actual, expected)
         ))
-        .diagnose("pass_differs"),
+        .diagnose(Diagnosis::PassDiffers),
     }
 }
 
@@ -92,7 +93,7 @@ fn describe(pass: &str) -> &'static str {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mistake {
     /// The diagnosis code.
-    pub diagnosis: &'static str,
+    pub diagnosis: Diagnosis,
     /// What the student's output shows.
     pub message: String,
     /// What to change.
@@ -208,11 +209,7 @@ fn models(pass: &str, scene: &Planes, input: &Planes) -> Option<(Planes, Vec<(Mi
     }
 }
 
-fn mistake(
-    diagnosis: &'static str,
-    message: impl Into<String>,
-    hint: impl Into<String>,
-) -> Mistake {
+fn mistake(diagnosis: Diagnosis, message: impl Into<String>, hint: impl Into<String>) -> Mistake {
     Mistake {
         diagnosis,
         message: message.into(),
@@ -234,7 +231,7 @@ fn threshold_models(scene: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
     let candidates = vec![
         (
             mistake(
-                "threshold_keeps_dark",
+                Diagnosis::ThresholdKeepsDark,
                 "The threshold keeps the dark pixels: its output is the scene unchanged, so the \
                  whole scene would glow.",
                 hint_luma,
@@ -243,7 +240,7 @@ fn threshold_models(scene: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "threshold_inverted",
+                Diagnosis::ThresholdInverted,
                 "The threshold is inverted: it keeps the dark pixels and blacks out the bright \
                  ones.",
                 "Return the colour when brightness > 0.8 (not < 0.8), black otherwise.",
@@ -252,7 +249,7 @@ fn threshold_models(scene: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "threshold_average",
+                Diagnosis::ThresholdAverage,
                 "The threshold drops the yellow disc, whose perceptual luminance is 0.84 but \
                  whose plain average is 0.72: it compares (r + g + b) / 3.",
                 "Weigh the channels as the eye does: brightness = dot(color.rgb, vec3f(0.2126, 0.7152, 0.0722)).",
@@ -261,7 +258,7 @@ fn threshold_models(scene: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "threshold_max_channel",
+                Diagnosis::ThresholdMaxChannel,
                 "The threshold keeps the red disc, whose red channel is 0.9 but whose \
                  luminance is only 0.35: it compares the largest channel.",
                 "Compare the perceptual luminance, dot(color.rgb, vec3f(0.2126, 0.7152, 0.0722)), with 0.8.",
@@ -270,7 +267,7 @@ fn threshold_models(scene: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "threshold_drops_everything",
+                Diagnosis::ThresholdDropsEverything,
                 "The threshold returns black everywhere, the bright discs and lines included.",
                 hint_luma,
             ),
@@ -364,7 +361,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
     };
     let one_sided = |spreads: &str, missing: &str| {
         mistake(
-            "blur_one_sided",
+            Diagnosis::BlurOneSided,
             format!(
                 "The {name} samples only one side: each bright pixel's glow spreads to the \
                  {spreads} but not to the {missing}."
@@ -373,7 +370,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
         )
     };
     let wrong_axis = mistake(
-        "blur_wrong_axis",
+        Diagnosis::BlurWrongAxis,
         format!(
             "The {name} spreads along the other axis: its offsets move {}, not {along}.",
             if along == "x" { "y" } else { "x" }
@@ -415,7 +412,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "blur_missing",
+                Diagnosis::BlurMissing,
                 format!("The {name} does not blur: it returns its input unchanged."),
                 "Sum nine samples of source: the centre with weight 0.227, and at 1, 2, 3 and 4 texels on either side with 0.194, 0.122, 0.054 and 0.016.",
             ),
@@ -423,7 +420,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "blur_centre_twice",
+                Diagnosis::BlurCentreTwice,
                 format!(
                     "The {name} adds the centre tap twice (its weights sum to 1.23, not 1.0), \
                      so the image gets brighter."
@@ -434,7 +431,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "blur_offsets_not_scaled",
+                Diagnosis::BlurOffsetsNotScaled,
                 format!(
                     "The {name}'s offsets are whole texture widths (uv units), so every tap but \
                      the centre samples the texture's edge."
@@ -449,7 +446,7 @@ fn blur_models(input: &Planes, axis: Axis) -> (Planes, Vec<(Mistake, Planes)>) {
     if size != other_size {
         candidates.push((
             mistake(
-                "blur_wrong_texel_size",
+                Diagnosis::BlurWrongTexelSize,
                 format!(
                     "The {name} steps by a texel of the other dimension: 1 / {other_size} \
                      rather than 1 / {size}."
@@ -480,7 +477,7 @@ fn composite_models(scene: &Planes, bloom: &Planes) -> (Planes, Vec<(Mistake, Pl
     let candidates = vec![
         (
             mistake(
-                "composite_ignores_intensity",
+                Diagnosis::CompositeIgnoresIntensity,
                 format!(
                     "The composite adds the bloom at full strength: bloom_intensity ({intensity} \
                      here) is not applied."
@@ -491,7 +488,7 @@ fn composite_models(scene: &Planes, bloom: &Planes) -> (Planes, Vec<(Mistake, Pl
         ),
         (
             mistake(
-                "composite_missing_bloom",
+                Diagnosis::CompositeMissingBloom,
                 "The composite returns the scene without the bloom: nothing glows.",
                 hint,
             ),
@@ -499,7 +496,7 @@ fn composite_models(scene: &Planes, bloom: &Planes) -> (Planes, Vec<(Mistake, Pl
         ),
         (
             mistake(
-                "composite_missing_scene",
+                Diagnosis::CompositeMissingScene,
                 "The composite returns only the bloom: the scene under it is missing.",
                 hint,
             ),
@@ -507,7 +504,7 @@ fn composite_models(scene: &Planes, bloom: &Planes) -> (Planes, Vec<(Mistake, Pl
         ),
         (
             mistake(
-                "composite_multiplies",
+                Diagnosis::CompositeMultiplies,
                 "The composite multiplies the scene by the bloom; bloom adds light, so dark \
                  areas turn black instead of staying as they were.",
                 hint,
@@ -538,7 +535,7 @@ fn vignette_models(input: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
     let candidates = vec![
         (
             mistake(
-                "vignette_missing",
+                Diagnosis::VignetteMissing,
                 "The vignette returns the scene unchanged: the edges are not darkened.",
                 "Multiply the colour by 1.0 - smoothstep(0.2, 0.6, distance(in.uv, vec2f(0.5))).",
             ),
@@ -546,7 +543,7 @@ fn vignette_models(input: &Planes) -> (Planes, Vec<(Mistake, Planes)>) {
         ),
         (
             mistake(
-                "vignette_inverted",
+                Diagnosis::VignetteInverted,
                 "The vignette is inverted: it darkens the centre and keeps the edges.",
                 "The fade is 1.0 - smoothstep(0.2, 0.6, d): full brightness near the centre.",
             ),
@@ -660,7 +657,7 @@ mod tests {
         // model is indistinguishable from the correct one and must not be reported.
         for (mistake, output) in candidates {
             let found = explain("threshold", &to_image(&output), &inputs);
-            if mistake.diagnosis == "threshold_average" {
+            if mistake.diagnosis == Diagnosis::ThresholdAverage {
                 assert_eq!(found, None);
             } else {
                 assert_eq!(found.map(|m| m.diagnosis), Some(mistake.diagnosis));

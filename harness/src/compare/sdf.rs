@@ -11,6 +11,7 @@
 use super::texture::Diagnosis;
 use headless::sdf::{Effect, Placement, FILL, OUTLINE};
 use image::RgbaImage;
+use kata_diagnosis::Diagnosis as Code;
 
 /// Coverage below which a pixel counts as outside and above `1 - PARTIAL` as inside: a few
 /// levels of the 216 between background and fill, above the blend's rounding.
@@ -91,7 +92,7 @@ pub fn diagnose(
     if a.iter().all(|&c| c < PARTIAL) {
         let entry = placement.effect.entry_point();
         return Some((
-            "nothing_drawn",
+            Code::NothingDrawn,
             format!(
                 "Only the background was drawn: {entry} returns alpha 0 (or less) everywhere, so \
                  no part of the glyph covers a pixel."
@@ -138,7 +139,7 @@ fn inverted(a: &[f64], e: &[f64]) -> Option<Diagnosis> {
     let share = |n: usize, of: usize| n as f64 / of.max(1) as f64;
     (inside_a > 0 && share(lost, inside_e) > 0.8 && share(gained, inside_a) > 0.8).then(|| {
         (
-            "edge_inverted",
+            Code::EdgeInverted,
             "Inside and outside are swapped: the glyph is a hole in a filled square. The texture \
              stores 0.5 on the edge and more than 0.5 inside (the course's texture convention, \
              not the negative-inside distances of its circle example)."
@@ -160,7 +161,7 @@ fn band(bands: &EdgeBands) -> Option<Diagnosis> {
     } = *bands;
     if actual < HARD_EDGE_PX && expected >= 5.0 * HARD_EDGE_PX {
         return Some((
-            "hard_edge",
+            Code::HardEdge,
             format!(
                 "The edge is hard: no pixel along it is partly covered (the reference's band is \
                  {expected:.1} px wide at {glyph_px:.0} px across), so it shows stair steps. \
@@ -181,7 +182,7 @@ fn band(bands: &EdgeBands) -> Option<Diagnosis> {
         "a band narrower than a pixel leaves the edge aliased, as with no band at all"
     };
     Some((
-        "fixed_band",
+        Code::FixedBand,
         format!(
             "Your edge is {actual:.1} px wide at {glyph_px:.0} px across, the reference's \
              {expected:.1} px: {how}. The band must be measured in pixels, not in distance."
@@ -219,7 +220,7 @@ fn outline(actual: &RgbaImage, expected: &RgbaImage) -> Option<Diagnosis> {
     }
     if ring_for_fill as f64 > 0.5 * e_fill as f64 {
         return Some((
-            "outline_colours_swapped",
+            Code::OutlineColoursSwapped,
             "The glyph's inside shows the outline colour: the colours of the mix are the wrong \
              way round."
                 .to_string(),
@@ -230,7 +231,7 @@ fn outline(actual: &RgbaImage, expected: &RgbaImage) -> Option<Diagnosis> {
     }
     if (a_ring as f64) < 0.2 * e_ring as f64 && a_fill as f64 >= 0.5 * e_fill as f64 {
         return Some((
-            "outline_swapped",
+            Code::OutlineSwapped,
             format!(
                 "There is no outline: {a_ring} pixels show its colour where the reference has \
                  {e_ring}, and the glyph is only as large as its fill. The thresholds look \
@@ -357,7 +358,7 @@ mod tests {
         })
     }
 
-    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
+    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<Code> {
         diagnose(true, Some("effect=fill scale=0.75"), actual, expected).map(|d| d.0)
     }
 
@@ -376,13 +377,13 @@ mod tests {
     #[test]
     fn each_mistake_gets_its_code() {
         let reference = disc(1.5, false);
-        assert_eq!(code(&disc(0.0, false), &reference), Some("hard_edge"));
-        assert_eq!(code(&disc(6.0, false), &reference), Some("fixed_band"));
-        assert_eq!(code(&disc(0.5, false), &reference), Some("fixed_band"));
-        assert_eq!(code(&disc(1.5, true), &reference), Some("edge_inverted"));
+        assert_eq!(code(&disc(0.0, false), &reference), Some(Code::HardEdge));
+        assert_eq!(code(&disc(6.0, false), &reference), Some(Code::FixedBand));
+        assert_eq!(code(&disc(0.5, false), &reference), Some(Code::FixedBand));
+        assert_eq!(code(&disc(1.5, true), &reference), Some(Code::EdgeInverted));
         assert_eq!(code(&disc(1.2, false), &reference), None);
         let background = RgbaImage::from_pixel(64, 64, Rgba([26, 26, 38, 255]));
-        assert_eq!(code(&background, &reference), Some("nothing_drawn"));
+        assert_eq!(code(&background, &reference), Some(Code::NothingDrawn));
     }
 
     #[test]

@@ -15,9 +15,10 @@
 use super::colour::{linear_to_srgb, srgb_to_linear};
 use super::{close, rgb};
 use image::RgbaImage;
+use kata_diagnosis::Diagnosis as Code;
 
 /// A diagnosis: its code, what it means, and what to try.
-pub type Diagnosis = (&'static str, String, String);
+pub type Diagnosis = (Code, String, String);
 
 /// Levels from the background for a pixel to count as part of a quad. Small on purpose: the
 /// course's dark cells (80) are only 9 levels from its background ((0.1, 0.1, 0.1) linear is 89
@@ -154,7 +155,7 @@ fn one_colour(actual: &RgbaImage, quad: &Rect, bg: [u8; 3]) -> Option<Diagnosis>
     }
     if centre.0 == [0, 0, 0, 0] {
         return Some((
-            "texture_empty",
+            Code::TextureEmpty,
             "The quad is transparent black, rgba(0, 0, 0, 0): what a texture holds before \
              anything is written to it. The checkerboard's bytes never reached the texture."
                 .to_string(),
@@ -165,7 +166,7 @@ fn one_colour(actual: &RgbaImage, quad: &Rect, bg: [u8; 3]) -> Option<Diagnosis>
         ));
     }
     Some((
-        "texture_not_sampled",
+        Code::TextureNotSampled,
         format!(
             "The quad is one colour, {}, where the reference shows the checkerboard: the \
              fragment shader does not sample the texture, or samples it at one point for every \
@@ -202,7 +203,7 @@ fn half_quad(actual: &RgbaImage, quad: &Rect, bg: [u8; 3]) -> Option<Diagnosis> 
         for (there, gone) in [(0, 1), (1, 0)] {
             if share(pair[there]) > 0.97 && share(pair[gone]) < 0.03 {
                 return Some((
-                    "missing_triangle",
+                    Code::MissingTriangle,
                     format!(
                         "Only half the quad reached the target: its {} triangle is there, the {} \
                          one is missing.",
@@ -234,7 +235,7 @@ fn other_size(actual: &RgbaImage, quad: &Rect, bg: [u8; 3]) -> Option<Diagnosis>
     }
     let (w, h) = actual.dimensions();
     Some((
-        "wrong_quad_size",
+        Code::WrongQuadSize,
         format!(
             "Your quad covers {} in clip space; the reference's covers {}.",
             drawn.clip(w, h),
@@ -313,7 +314,7 @@ fn transfer(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
     };
     if matches(linear_to_srgb, 6) {
         return Some((
-            "srgb_encoded_twice",
+            Code::SrgbEncodedTwice,
             format!(
                 "The quad's greys are {} and {} where the reference's are {} and {}: the \
                  reference's through the sRGB encoding once more ({} is stored as {}). The GPU \
@@ -335,7 +336,7 @@ fn transfer(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
     // where the exact sRGB curve gives 20.
     if matches(srgb_to_linear, 10) {
         return Some((
-            "srgb_decoded",
+            Code::SrgbDecoded,
             format!(
                 "The quad's greys are {} and {} where the reference's are {} and {}: the \
                  reference's through the sRGB decoding once more ({} became {}). Sampling an \
@@ -349,7 +350,7 @@ fn transfer(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
         ));
     }
     Some((
-        "texture_levels",
+        Code::TextureLevels,
         format!(
             "The quad's greys are {} and {} where the reference's are {} and {}.",
             got.light, got.dark, wanted.light, wanted.dark
@@ -364,7 +365,7 @@ fn transfer(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
 fn filter(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
     if wanted.between < SHARP && got.between > BLURRED {
         return Some((
-            "wrong_filter",
+            Code::WrongFilter,
             format!(
                 "The cell edges are blurred: {:.1}% of the quad's pixels lie between the two \
                  greys, where the reference has {:.1}%. A Linear sampler blends neighbouring \
@@ -379,7 +380,7 @@ fn filter(got: &Greys, wanted: &Greys) -> Option<Diagnosis> {
     }
     if wanted.between > BLURRED && got.between < SHARP {
         return Some((
-            "wrong_filter",
+            Code::WrongFilter,
             format!(
                 "The cell edges are sharp: {:.1}% of the quad's pixels lie between the two greys, \
                  where the reference's Linear filtering blurs {:.1}% of them.",
@@ -491,7 +492,7 @@ fn sheared(a: &Cells, e: &Cells) -> Option<Diagnosis> {
         })
         .unwrap_or_default();
     Some((
-        "texture_sheared",
+        Code::TextureSheared,
         format!(
             "The checkerboard is sheared: its cell edges run diagonally{drift}, where the \
              reference's are vertical. Each of the texture's rows was read from the wrong place \
@@ -523,7 +524,7 @@ fn cell_count(a: &Cells, e: &Cells) -> Option<Diagnosis> {
             >= 3;
     if clamped {
         return Some((
-            "not_repeated",
+            Code::NotRepeated,
             format!(
                 "The texture appears once, in the first third of the quad, and its edge texels are \
                  stretched over the rest: the UVs go past 1 but the sampler clamps them \
@@ -543,7 +544,7 @@ fn cell_count(a: &Cells, e: &Cells) -> Option<Diagnosis> {
          says whether its bytes are right), and the course's UVs go from 0 to 1 across the quad."
     };
     Some((
-        "wrong_cell_count",
+        Code::WrongCellCount,
         format!(
             "The quad shows {across} cells across and {down} down where the reference shows \
              {want_across} and {want_down}."
@@ -565,7 +566,7 @@ fn flipped(a: &Cells, e: &Cells) -> Option<Diagnosis> {
         return None;
     }
     Some((
-        "v_flipped",
+        Code::VFlipped,
         "The quad shows the reference upside down: light cells where the dark ones belong. (With \
          8x8 cells a checkerboard flipped upside down, or left to right, is the same picture as \
          one with its colours swapped.) If the checkerboard check passes, the texture \
@@ -608,7 +609,7 @@ mod tests {
         }
     }
 
-    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<&'static str> {
+    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<Code> {
         diagnose(true, actual, expected).map(|d| d.0)
     }
 
@@ -623,11 +624,11 @@ mod tests {
         let expected = board(checker(255, 80));
         assert_eq!(
             code(&board(|_, _| [255; 4]), &expected),
-            Some("texture_not_sampled")
+            Some(Code::TextureNotSampled)
         );
         assert_eq!(
             code(&board(|_, _| [0; 4]), &expected),
-            Some("texture_empty")
+            Some(Code::TextureEmpty)
         );
         let half = board(|u, v| {
             if u + v <= 63 {
@@ -636,7 +637,7 @@ mod tests {
                 BG
             }
         });
-        assert_eq!(code(&half, &expected), Some("missing_triangle"));
+        assert_eq!(code(&half, &expected), Some(Code::MissingTriangle));
         let small = RgbaImage::from_fn(128, 128, |x, y| {
             if (40..88).contains(&x) && (40..88).contains(&y) {
                 Rgba(checker(255, 80)(x - 40, y - 40))
@@ -645,7 +646,7 @@ mod tests {
             }
         });
         let d = diagnose(true, &small, &expected).unwrap();
-        assert_eq!(d.0, "wrong_quad_size");
+        assert_eq!(d.0, Code::WrongQuadSize);
         assert!(d.1.contains("x from -0.38 to 0.38"), "{}", d.1);
     }
 
@@ -656,15 +657,15 @@ mod tests {
         assert_eq!(through(80, srgb_to_linear), 20);
         assert_eq!(
             code(&board(checker(255, 152)), &expected),
-            Some("srgb_encoded_twice")
+            Some(Code::SrgbEncodedTwice)
         );
         assert_eq!(
             code(&board(checker(255, 20)), &expected),
-            Some("srgb_decoded")
+            Some(Code::SrgbDecoded)
         );
         assert_eq!(
             code(&board(checker(200, 80)), &expected),
-            Some("texture_levels")
+            Some(Code::TextureLevels)
         );
     }
 
@@ -679,15 +680,15 @@ mod tests {
                 checker(255, 80)(u, v)
             }
         });
-        assert_eq!(code(&blurred, &expected), Some("wrong_filter"));
+        assert_eq!(code(&blurred, &expected), Some(Code::WrongFilter));
         let sheared = board(|u, v| checker(255, 80)((u + 3 * v) % 64, v));
         let d = diagnose(true, &sheared, &expected).unwrap();
-        assert_eq!(d.0, "texture_sheared");
+        assert_eq!(d.0, Code::TextureSheared);
         assert!(d.1.contains("shifted about 3 pixels"), "{}", d.1);
         let small_cells = board(|u, v| checker(255, 80)(u * 2, v * 2));
-        assert_eq!(code(&small_cells, &expected), Some("wrong_cell_count"));
+        assert_eq!(code(&small_cells, &expected), Some(Code::WrongCellCount));
         let upside_down = board(|u, v| checker(255, 80)(u, 63 - v));
-        assert_eq!(code(&upside_down, &expected), Some("v_flipped"));
+        assert_eq!(code(&upside_down, &expected), Some(Code::VFlipped));
         assert_eq!(code(&expected, &expected), None);
     }
 }

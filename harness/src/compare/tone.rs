@@ -6,6 +6,7 @@ use super::colour::{linear_to_srgb, srgb_to_linear};
 use super::diagnose::Mask;
 use super::geometry::Finding;
 use super::picture::graded_ssim;
+use crate::report::Diagnosis;
 use image::RgbaImage;
 
 /// Below this share of the reference's light the shape is "too dark"; above its inverse
@@ -100,7 +101,7 @@ pub fn diagnose(
     let passes = |c: &RgbaImage| graded_ssim(c, expected).is_ok_and(|s| s.score() >= mark);
     if best == 0 && passes(&twice) {
         return Some((
-            "srgb_encoded_twice",
+            Diagnosis::SrgbEncodedTwice,
             "Your colours are the reference's with the sRGB curve applied a second time (too light \
              and washed out)."
                 .into(),
@@ -110,7 +111,7 @@ pub fn diagnose(
     }
     if best == 1 && passes(&decoded) {
         return Some((
-            "srgb_decoded",
+            Diagnosis::SrgbDecoded,
             "Your colours are the reference's taken through the sRGB curve backwards (too dark \
              and saturated)."
                 .into(),
@@ -120,7 +121,7 @@ pub fn diagnose(
     }
     if ratio < DARK_RATIO {
         return Some((
-            "too_dark",
+            Diagnosis::TooDark,
             format!(
                 "The shape is right but it has {:.0}% of the reference's light: your colours are \
                  too dark.",
@@ -132,7 +133,7 @@ pub fn diagnose(
     }
     if ratio > 1.0 / DARK_RATIO {
         return Some((
-            "too_bright",
+            Diagnosis::TooBright,
             format!(
                 "The shape is right but it has {:.1} times the reference's light: your colours \
                  are too bright.",
@@ -172,15 +173,15 @@ mod tests {
     fn tones_are_named() {
         let e = square(colours(1.0));
         let code = |a: &RgbaImage| diagnose(a, &e, BG, 0.95).map(|f| f.0);
-        assert_eq!(code(&square(colours(0.5))), Some("too_dark"));
-        assert_eq!(code(&square(colours(3.0))), Some("too_bright"));
+        assert_eq!(code(&square(colours(0.5))), Some(Diagnosis::TooDark));
+        assert_eq!(code(&square(colours(3.0))), Some(Diagnosis::TooBright));
         assert_eq!(
             code(&square(|x, y| colours(1.0)(x, y).map(|v| v.powf(1.0 / 2.2)))),
-            Some("srgb_encoded_twice")
+            Some(Diagnosis::SrgbEncodedTwice)
         );
         assert_eq!(
             code(&square(|x, y| colours(1.0)(x, y).map(|v| v.powf(2.2)))),
-            Some("srgb_decoded")
+            Some(Diagnosis::SrgbDecoded)
         );
         assert_eq!(code(&e), None);
     }

@@ -10,6 +10,7 @@
 //! that turns too fast, too slowly or the wrong way hears by how much.
 
 use super::diagnose::Mask;
+use crate::report::Diagnosis;
 use image::RgbaImage;
 
 /// A shape turned this little (IoU with the next scene's, over the best angle) is not the same
@@ -143,7 +144,7 @@ const SAME_SPEED: f64 = 0.1;
 const FROZEN: f64 = 0.2;
 
 /// The diagnosis a speed gives, if it is not the reference's: (code, why, hint).
-pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
+pub fn diagnose(turning: &Turning) -> Option<(Diagnosis, String, String)> {
     let Turning { actual, expected } = *turning;
     if expected.abs() < 1.0 {
         return None;
@@ -155,7 +156,7 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
     let said = describe(expected);
     if actual.abs() < FROZEN {
         return Some((
-            "ignores_time",
+            Diagnosis::IgnoresTime,
             format!(
                 "Your triangle does not turn (about {actual:.2} degrees per second; the course's \
                  turns {said} per second): it does not move with time."
@@ -170,7 +171,7 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
     let per_second = format!("turns about {} per second", describe(actual));
     if (actual - radians).abs() <= 0.5 * radians.abs() {
         return Some((
-            "turns_in_degrees",
+            Diagnosis::TurnsInDegrees,
             format!(
                 "Your triangle {per_second}; the course's triangle turns 1 radian ({said}) per \
                  second: degrees where radians are wanted?"
@@ -183,7 +184,7 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
     }
     if (ratio + 1.0).abs() <= SAME_SPEED {
         return Some((
-            "rotates_wrong_way",
+            Diagnosis::RotatesWrongWay,
             format!(
                 "Your triangle {per_second}, clockwise: it turns the wrong way (the course's \
                  turns {said} per second counter-clockwise)."
@@ -204,7 +205,7 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
         format!("{:.1} times as slow as the course's triangle", 1.0 / ratio)
     };
     Some((
-        "rotation_speed",
+        Diagnosis::RotationSpeed,
         format!(
             "Your triangle {per_second}, {how} (1 radian, {said}, per second counter-clockwise)."
         ),
@@ -281,10 +282,10 @@ mod tests {
             .map(|d| d.0)
         };
         assert_eq!(code(course * 1.02), None);
-        assert_eq!(code(1.0), Some("turns_in_degrees"));
-        assert_eq!(code(-course), Some("rotates_wrong_way"));
-        assert_eq!(code(2.0 * course), Some("rotation_speed"));
-        assert_eq!(code(0.01), Some("ignores_time"));
+        assert_eq!(code(1.0), Some(Diagnosis::TurnsInDegrees));
+        assert_eq!(code(-course), Some(Diagnosis::RotatesWrongWay));
+        assert_eq!(code(2.0 * course), Some(Diagnosis::RotationSpeed));
+        assert_eq!(code(0.01), Some(Diagnosis::IgnoresTime));
         let (_, why, _) = diagnose(&Turning {
             actual: 1.0,
             expected: course,

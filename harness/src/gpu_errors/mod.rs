@@ -16,6 +16,7 @@ mod cases;
 mod rules;
 
 use crate::diagnostic::Diagnostic;
+use crate::report::Diagnosis;
 
 /// One wgpu error, taken apart.
 #[derive(Debug, Clone)]
@@ -82,7 +83,7 @@ impl Parsed {
 pub struct Translated {
     /// Stable name of the mistake (`binding_visibility`, `bytes_per_row_alignment`, ...), or
     /// `follow_on` for an error that only reports an earlier one, `untranslated` for the rest.
-    pub code: &'static str,
+    pub code: Diagnosis,
     /// Message and hints in course language; `original` holds wgpu's text.
     pub diagnostic: Diagnostic,
 }
@@ -93,7 +94,7 @@ pub fn translate(text: &str) -> Translated {
     let (code, message, hints) = match rules::explain(&parsed) {
         Some(found) => found,
         None => (
-            "untranslated",
+            Diagnosis::Untranslated,
             format!("wgpu rejected a call: {}", parsed.cause()),
             vec![format!(
                 "The error is in {}: the full wgpu message is below.",
@@ -120,9 +121,9 @@ pub(crate) fn where_(p: &Parsed) -> String {
 /// command buffer) are dropped when a real cause precedes them, and at most `limit` remain.
 pub fn translate_all(errors: &[String], limit: usize) -> Vec<Translated> {
     let all: Vec<Translated> = errors.iter().map(|e| translate(e)).collect();
-    let has_cause = all.iter().any(|t| t.code != "follow_on");
+    let has_cause = all.iter().any(|t| t.code != Diagnosis::FollowOn);
     all.into_iter()
-        .filter(|t| !has_cause || t.code != "follow_on")
+        .filter(|t| !has_cause || t.code != Diagnosis::FollowOn)
         .take(limit)
         .collect()
 }
@@ -143,7 +144,7 @@ mod tests {
             let found = translate_all(&errors, 4);
             assert_eq!(found.len(), 1, "{}: {errors:#?}", case.name);
             let t = &found[0];
-            if t.code == "untranslated" {
+            if t.code == Diagnosis::Untranslated {
                 untranslated.push(format!("{}: {}", case.name, errors[0]));
             }
             table.push_str(&format!(
@@ -170,8 +171,11 @@ mod tests {
         let follow = "Validation Error\n\nCaused by:\n  In a CommandEncoder\n    Command encoder is invalid\n";
         let found = translate_all(&[follow.to_string(), cause.to_string()], 4);
         assert_eq!(found.len(), 1);
-        assert_eq!(found[0].code, "buffer_usage_missing");
-        assert_eq!(translate_all(&[follow.to_string()], 4)[0].code, "follow_on");
+        assert_eq!(found[0].code, Diagnosis::BufferUsageMissing);
+        assert_eq!(
+            translate_all(&[follow.to_string()], 4)[0].code,
+            Diagnosis::FollowOn
+        );
     }
 
     #[test]
@@ -179,7 +183,7 @@ mod tests {
         let t = translate(
             "Validation Error\n\nCaused by:\n  In Device::create_sampler\n    Something new\n",
         );
-        assert_eq!(t.code, "untranslated");
+        assert_eq!(t.code, Diagnosis::Untranslated);
         assert_eq!(t.diagnostic.message, "wgpu rejected a call: Something new");
         assert!(t
             .diagnostic

@@ -2,9 +2,10 @@
 //! words, and hint at the Rust to change. Rules are tried in order; the first match wins.
 
 use super::{where_, Parsed};
+use crate::report::Diagnosis;
 
 /// What a rule produces: code, message, hints.
-pub type Explained = (&'static str, String, Vec<String>);
+pub type Explained = (Diagnosis, String, Vec<String>);
 
 /// The text between `before` and the next `after` in `line`.
 fn between<'a>(line: &'a str, before: &str, after: &str) -> Option<&'a str> {
@@ -63,7 +64,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         || (cause.starts_with("CommandBuffer with") && cause.ends_with("is invalid"))
     {
         return Some((
-            "follow_on",
+            Diagnosis::FollowOn,
             "A command buffer was rejected because an earlier call recorded into it failed".into(),
             vec!["Fix the first wgpu error: this one only follows from it.".into()],
         ));
@@ -73,7 +74,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         .and_then(|l| between(l, "entry point '", "'"))
     {
         return Some((
-            "entry_point_not_found",
+            Diagnosis::EntryPointNotFound,
             format!("The pipeline asks for the entry point `{name}`, which the shader does not have"),
             vec![format!(
                 "entry_point: Some(\"...\") in {} must name a `@{} fn` of the WGSL exactly, spelling and case included.",
@@ -85,7 +86,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     if p.mentions("Binding is missing from the pipeline layout") {
         let (g, b) = resource(p).unwrap_or((0, 0));
         return Some((
-            "binding_missing_from_layout",
+            Diagnosis::BindingMissingFromLayout,
             format!(
                 "The {} shader uses `@group({g}) @binding({b})`, but the pipeline layout has no such binding",
                 stage(p)
@@ -102,7 +103,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             line.rsplit("the shader ").next().unwrap_or("?"),
         );
         return Some((
-            "binding_type_mismatch",
+            Diagnosis::BindingTypeMismatch,
             format!(
                 "{} is {} in the WGSL, but its layout entry declares {}",
                 binding_words(p),
@@ -115,7 +116,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     if p.mentions("Visibility flags don't include the shader stage") {
         let stage = stage(p);
         return Some((
-            "binding_visibility",
+            Diagnosis::BindingVisibility,
             format!(
                 "{} is used by the {stage} shader, but its layout entry is not visible to the {stage} stage",
                 binding_words(p)
@@ -142,7 +143,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             )
         };
         return Some((
-            "shader_input_not_provided",
+            Diagnosis::ShaderInputNotProvided,
             format!(
                 "The {} shader reads `@location({location})`, but {missing}",
                 stage(p)
@@ -155,7 +156,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         let end = number_after(line, "stride").unwrap_or(0);
         let limit = number_after(line, "limit").unwrap_or(0);
         return Some((
-            "vertex_stride_too_small",
+            Diagnosis::VertexStrideTooSmall,
             format!("The vertex attribute for `@location({location})` ends at byte {end}, past the array_stride of {limit}: the stride is smaller than one vertex"),
             vec!["array_stride is the size of one whole vertex: std::mem::size_of::<Vertex>() as u64 (24 bytes for a vec3 position and a vec3 colour).".into()],
         ));
@@ -164,7 +165,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         let pass = between(line, "textures with formats [Some(", ")]").unwrap_or("?");
         let pipeline = between(line, "attachments with formats [Some(", ")]").unwrap_or("?");
         return Some((
-            "target_format_mismatch",
+            Diagnosis::TargetFormatMismatch,
             format!("The pipeline was built for {pipeline} targets, but the pass draws into a {pass} target"),
             vec!["Use the target's own format in the pipeline: `targets: &[Some(wgpu::ColorTargetState { format: target.format, .. })]`.".into()],
         ));
@@ -172,7 +173,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     if let Some(line) = p.line("expects a BindGroup to be set at index") {
         let index = number_after(line, "at index").unwrap_or(0);
         return Some((
-            "bind_group_not_set",
+            Diagnosis::BindGroupNotSet,
             format!("The pipeline's layout has a bind group at index {index}, but none was set before the draw"),
             vec![format!("Call pass.set_bind_group({index}, &self.bind_group, &[]) after set_pipeline and before draw.")],
         ));
@@ -193,7 +194,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             hints.push(format!("The two layouts differ: {d}."));
         }
         return Some((
-            "bind_group_layout_mismatch",
+            Diagnosis::BindGroupLayoutMismatch,
             format!("The bind group set at index {index} was made from a layout that does not match the pipeline's"),
             hints,
         ));
@@ -203,7 +204,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         let wanted = number_after(line, "shader expects").unwrap_or(0);
         let group = between(line, "group[", "]").unwrap_or("?");
         return Some((
-            "buffer_too_small",
+            Diagnosis::BufferTooSmall,
             format!("The buffer bound at `@group({group})` is {size} bytes, but the shader's type needs {wanted}"),
             vec![
                 "Create the buffer with the size of the Rust struct you write into it (std::mem::size_of::<Uniforms>()).".into(),
@@ -238,9 +239,9 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             .join(" | ");
         return Some((
             if kind == "Buffer" {
-                "buffer_usage_missing"
+                Diagnosis::BufferUsageMissing
             } else {
-                "texture_usage_missing"
+                Diagnosis::TextureUsageMissing
             },
             format!(
                 "{} was created without {}, which {} needs",
@@ -257,7 +258,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     if let Some(line) = p.line("requires vertex buffer") {
         let slot = number_after(line, "vertex buffer").unwrap_or(0);
         return Some((
-            "vertex_buffer_not_set",
+            Diagnosis::VertexBufferNotSet,
             format!("The pipeline reads vertex buffer slot {slot}, but no buffer was set there before the draw"),
             vec![format!("Call pass.set_vertex_buffer({slot}, self.vertex_buffer.slice(..)) after set_pipeline and before draw.")],
         ));
@@ -266,7 +267,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         let vertex = number_after(line, "Vertex").unwrap_or(0);
         let limit = number_after(line, "limit").unwrap_or(0);
         return Some((
-            "draw_beyond_vertex_buffer",
+            Diagnosis::DrawBeyondVertexBuffer,
             format!("The draw asks for {vertex} vertices, but the vertex buffer holds only {limit}"),
             vec![
                 "Draw as many vertices as VERTICES has: pass.draw(0..VERTICES.len() as u32, 0..1).".into(),
@@ -276,7 +277,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     }
     if p.mentions("COPY_BYTES_PER_ROW_ALIGNMENT") {
         return Some((
-            "bytes_per_row_alignment",
+            Diagnosis::BytesPerRowAlignment,
             format!(
                 "bytes_per_row in {} is not a multiple of 256, which copies between a texture and a buffer need",
                 p.call
@@ -288,7 +289,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     }
     if p.mentions("Number of bytes per row is less than the number of bytes in a complete row") {
         return Some((
-            "bytes_per_row_too_small",
+            Diagnosis::BytesPerRowTooSmall,
             format!(
                 "bytes_per_row in {} is smaller than one row of the texture",
                 p.call
@@ -328,7 +329,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             }
         }
         hints.push("An Rgba8 texture of W x H pixels needs 4 * W * H bytes, with bytes_per_row: Some(4 * W).".into());
-        return Some(("copy_overrun", message, hints));
+        return Some((Diagnosis::CopyOverrun, message, hints));
     }
     None
 }

@@ -2,7 +2,7 @@
 
 use crate::course::{ExerciseSpec, ShaderSpec};
 use crate::diagnostic::Severity;
-use crate::report::CheckResult;
+use crate::report::{CheckResult, Diagnosis};
 use crate::submission::SourceFile;
 
 use super::{check, RustSide, ShaderFile};
@@ -69,7 +69,7 @@ pub fn grade_check(
                     errors.len().div_ceil(2).max(1),
                     first.message
                 ))
-                .diagnose("interface_mismatch")
+                .diagnose(Diagnosis::InterfaceMismatch)
                 .hint("Each mismatch is shown at both places: change whichever side is wrong.")
         }
     };

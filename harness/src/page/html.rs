@@ -184,7 +184,7 @@ fn write_check(html: &mut String, check: &CheckResult) {
         let _ = writeln!(
             html,
             "<p class=\"diagnosis\">diagnosis: <code>{}</code></p>",
-            escape(diagnosis)
+            escape(diagnosis.as_str())
         );
     }
     html.push_str("</div>\n");
@@ -431,11 +431,12 @@ fn group_verdict(group: &[CheckResult]) -> Verdict {
 mod tests {
     use super::*;
     use crate::page::{Page, Row, ScenePictures, Shot};
+    use crate::report::Diagnosis;
 
     fn page(evil: &str) -> Page {
         let scene = CheckResult::new("scene:t\"1", format!("scene {evil}"), 10.0)
             .fail(evil)
-            .diagnose("channels_swapped")
+            .diagnose(Diagnosis::ChannelsSwapped)
             .hint(evil);
         let gate = CheckResult::new("files", "The files", 0.0).pass("Found them.");
         let report = GradeReport::new(

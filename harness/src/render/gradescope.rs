@@ -28,7 +28,7 @@
 
 use super::cap;
 use crate::render::text::fmt_points;
-use crate::report::{GradeReport, Verdict};
+use crate::report::{Diagnosis, GradeReport, Verdict};
 use serde::Serialize;
 
 /// The whole results.json.
@@ -60,7 +60,7 @@ struct TestData {
     exercise: String,
     check: String,
     verdict: Verdict,
-    diagnosis: Option<String>,
+    diagnosis: Option<Diagnosis>,
 }
 
 /// Renders one results.json for all reports: scores are summed, tests concatenated.

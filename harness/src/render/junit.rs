@@ -145,7 +145,7 @@ fn write_case(out: &mut String, report: &GradeReport, check: &CheckResult, inden
         properties.push(("hidden".to_string(), "true".to_string()));
     }
     if let Some(diagnosis) = &check.diagnosis {
-        properties.push(("diagnosis".to_string(), diagnosis.clone()));
+        properties.push(("diagnosis".to_string(), diagnosis.to_string()));
     }
     for metric in &check.metrics {
         properties.push((format!("metric:{}", metric.name), number(metric.value)));
@@ -159,7 +159,7 @@ fn write_case(out: &mut String, report: &GradeReport, check: &CheckResult, inden
     match check.verdict {
         Verdict::Pass => {}
         Verdict::Fail => {
-            let kind = check.diagnosis.as_deref().unwrap_or("fail");
+            let kind = check.diagnosis.as_ref().map_or("fail", |d| d.as_str());
             let _ = writeln!(
                 out,
                 "{inner}<failure message=\"{summary}\" type=\"{}\">{}</failure>",

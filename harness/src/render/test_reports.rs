@@ -2,7 +2,7 @@
 //! grader (no Vulkan, no cargo), so the tests are fast and exact.
 
 use crate::diagnostic::Diagnostic;
-use crate::report::{Artifact, CheckResult, GradeReport, Timings};
+use crate::report::{Artifact, CheckResult, Diagnosis, GradeReport, Timings};
 use headless::protocol::AdapterReport;
 
 /// XML- and JSON-special text: markup, entities, both quotes and a CDATA end.
@@ -66,7 +66,7 @@ pub fn failing() -> GradeReport {
 
     let mut t0 = CheckResult::new("scene:t0", "scene t0 (256x256), t = 0 s", 5.0)
         .fail("Differs from the reference: SSIM 0.4100 over the drawn area, needs 0.95.")
-        .diagnose("ignores_time")
+        .diagnose(Diagnosis::IgnoresTime)
         .hint("Read the time uniform in vs_main and rotate by it.")
         .metric("ssim", 0.41)
         .metric("ssim_threshold", 0.95);
@@ -131,7 +131,7 @@ pub fn special_characters() -> GradeReport {
         "message {SPECIAL}\nNUL \u{0} ESC \u{1b}[31mred\u{1b}[0m BEL \u{7} tab \t CR \r VT \u{b} end {}",
         '\u{fffe}'
     ))
-    .diagnose("wrong_colours")
+    .diagnose(Diagnosis::WrongColours)
     .hint(format!("hint {SPECIAL}"));
     check
         .diagnostics

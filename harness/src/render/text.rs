@@ -2,7 +2,7 @@
 
 use super::cap::cap;
 use super::style::Style;
-use crate::report::{CheckResult, GradeReport, Verdict};
+use crate::report::{CheckResult, Diagnosis, GradeReport, Verdict};
 use std::fmt::Write;
 
 /// Renders a report for people.
@@ -83,8 +83,8 @@ pub fn score_line(report: &GradeReport) -> String {
 /// the submission does not do what the bonus asks at all (the effect is missing, or the
 /// variant draws as the course's own scene), else "not passed".
 fn bonus_status(check: &CheckResult) -> &'static str {
-    match check.diagnosis.as_deref() {
-        Some("effect_missing" | "todo") => "bonus, not attempted",
+    match check.diagnosis {
+        Some(Diagnosis::EffectMissing | Diagnosis::Todo) => "bonus, not attempted",
         _ if check.verdict == Verdict::Skipped => "bonus, not run",
         _ => "bonus, not passed",
     }
@@ -209,7 +209,7 @@ mod tests {
         passed_bonus.bonus = true;
         let mut missing = CheckResult::new("particles:drag", "bonus: drag", 1.0)
             .fail("After step 50 ...")
-            .diagnose("effect_missing");
+            .diagnose(Diagnosis::EffectMissing);
         missing.bonus = true;
         let mut wrong = CheckResult::new("particles:attractor", "bonus: attractor", 1.0)
             .fail("After step 50 ...");
