@@ -240,14 +240,14 @@ pub struct SimulationSpec {
     pub particles: u32,
     /// The seed of the initial state.
     pub seed: u64,
-    /// The initial state's kind: `random`, or a hard case (see `particles::cases`).
-    pub case: String,
+    /// The initial state's kind: `random`, or a hard case (see `particles::initial`).
+    pub case: crate::particles::initial::InitialCase,
     /// Seconds per step.
     pub dt: f32,
     /// Steps to run.
     pub steps: u32,
     /// The effects, by name, that the CPU reference composes (and nothing else).
-    pub effects: Vec<String>,
+    pub effects: Vec<crate::particles::effects::EffectName>,
     /// Lockstep or end of run.
     pub mode: SimulationMode,
     /// For lockstep: steps between comparisons.
@@ -271,16 +271,17 @@ impl SimulationSpec {
 
     /// The bonus effects' parameters for the listed effects (zero for the others).
     pub fn effect_params(&self) -> headless::Effects {
-        let on = |name: &str| self.effects.iter().any(|e| e == name);
+        use crate::particles::effects::EffectName;
+        let on = |name: EffectName| self.effects.contains(&name);
         headless::Effects {
-            gravity: if on("gravity") { 9.8 } else { 0.0 },
-            drag: if on("drag") { 0.5 } else { 0.0 },
-            attractor: if on("attractor") {
+            gravity: if on(EffectName::Gravity) { 9.8 } else { 0.0 },
+            drag: if on(EffectName::Drag) { 0.5 } else { 0.0 },
+            attractor: if on(EffectName::Attractor) {
                 [0.25, -0.25]
             } else {
                 [0.0, 0.0]
             },
-            attractor_strength: if on("attractor") { 1.5 } else { 0.0 },
+            attractor_strength: if on(EffectName::Attractor) { 1.5 } else { 0.0 },
             _pad: [0.0; 3],
         }
     }
@@ -413,6 +414,19 @@ pub fn exercise_file(exercise: &str) -> Option<&'static str> {
         .map(|(_, body)| *body)
 }
 
+/// The `[[exercise]]` tables of one course file, as the file holds them.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExerciseFile {
+    exercise: Vec<ExerciseSpec>,
+}
+
+/// Parses one course file: a misspelt field or name (an effect, a hard case, a comparison) is an
+/// error that names the file and toml's line and column.
+fn parse_exercise_file(name: &str, body: &str) -> anyhow::Result<ExerciseFile> {
+    toml::from_str(body).with_context(|| format!("harness/course/{name}"))
+}
+
 impl Course {
     /// The course compiled into this harness, checked for consistency.
     pub fn load() -> anyhow::Result<Course> {
@@ -421,17 +435,11 @@ impl Course {
         struct Head {
             format_version: u32,
         }
-        #[derive(Deserialize)]
-        #[serde(deny_unknown_fields)]
-        struct ExerciseFile {
-            exercise: Vec<ExerciseSpec>,
-        }
         let head: Head = toml::from_str(COURSE_TOML).context("harness/course/course.toml")?;
         let mut exercises = Vec::new();
         // Each file is parsed on its own, so that an error names its file and line.
         for (name, body) in EXERCISE_FILES {
-            let file: ExerciseFile =
-                toml::from_str(body).with_context(|| format!("harness/course/{name}"))?;
+            let file = parse_exercise_file(name, body)?;
             let [exercise] = <[ExerciseSpec; 1]>::try_from(file.exercise).map_err(|found| {
                 anyhow::anyhow!(
                     "harness/course/{name} holds {} [[exercise]] tables; a course file holds one",
@@ -479,6 +487,12 @@ impl Course {
                         ex.id,
                         scene.name
                     );
+                }
+                // Duplicates and an empty list are the effect parser's other refusals.
+                if let Some(sim) = &scene.simulation {
+                    if let Err(e) = crate::particles::effects::EffectSet::parse(&sim.effects) {
+                        bail!("course.toml: {}/{}: {e}", ex.id, scene.name);
+                    }
                 }
                 for output in &scene.outputs {
                     if !crate::compare::facts::FACTS.contains(&output.as_str()) {
@@ -549,5 +563,100 @@ impl Course {
                 ids.join(", ")
             )
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ex5's course file with one effect misspelt, as a course author might.
+    fn misspelt_ex5() -> (usize, String) {
+        let (_, body) = EXERCISE_FILES
+            .iter()
+            .find(|(name, _)| *name == "ex5.toml")
+            .expect("ex5.toml is compiled in");
+        let line = body
+            .lines()
+            .position(|l| l.trim() == r#"effects = ["integrate", "bounce"]"#)
+            .expect("ex5 lists integrate and bounce");
+        let edited: Vec<String> = body
+            .lines()
+            .enumerate()
+            .map(|(i, l)| match i == line {
+                true => l.replace("\"bounce\"", "\"bounse\""),
+                false => l.to_string(),
+            })
+            .collect();
+        (line + 1, edited.join("\n"))
+    }
+
+    #[test]
+    fn a_misspelt_effect_is_refused_at_load_with_its_file_line_and_the_effects() {
+        let (line, body) = misspelt_ex5();
+        let Err(e) = parse_exercise_file("ex5.toml", &body) else {
+            panic!("a course file with effect `bounse` loaded");
+        };
+        let e = format!("{e:#}");
+        for says in [
+            "harness/course/ex5.toml",
+            &format!("line {line}"),
+            "unknown particle effect `bounse` (did you mean `bounce`?)",
+            "the effects are: integrate, bounce, gravity, drag, attractor",
+        ] {
+            assert!(e.contains(says), "{says:?} not in:\n{e}");
+        }
+    }
+
+    #[test]
+    fn a_misspelt_initial_state_is_refused_at_load() {
+        let (_, body) = EXERCISE_FILES
+            .iter()
+            .find(|(name, _)| *name == "ex5.toml")
+            .expect("ex5.toml is compiled in");
+        let body = body.replacen(r#"case = "walls""#, r#"case = "wall""#, 1);
+        let e = format!(
+            "{:#}",
+            parse_exercise_file("ex5.toml", &body).err().unwrap()
+        );
+        assert!(e.contains("harness/course/ex5.toml"), "{e}");
+        assert!(e.contains("line "), "{e}");
+        assert!(
+            e.contains("unknown initial state `wall`; there are: random, walls, subnormals"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_course_s_names_read_back_as_they_were_written() {
+        // The reference fingerprint serialises effects and cases: typed, they must print as the
+        // course file wrote them, or every reference would need a re-bless.
+        let course = Course::load().unwrap();
+        let ex5 = course.exercise("ex5").unwrap();
+        let (_, body) = EXERCISE_FILES
+            .iter()
+            .find(|(name, _)| *name == "ex5.toml")
+            .unwrap();
+        for scene in &ex5.scenes {
+            let sim = scene.simulation.as_ref().unwrap();
+            let written = format!(
+                "effects = [{}]",
+                sim.effects
+                    .iter()
+                    .map(|e| format!("\"{e}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            assert!(body.contains(&written), "{}: {written}", scene.name);
+            assert!(
+                body.contains(&format!("case = \"{}\"", sim.case)),
+                "{}",
+                scene.name
+            );
+            assert_eq!(
+                serde_json::json!(sim.effects),
+                serde_json::json!(sim.effects.iter().map(|e| e.as_str()).collect::<Vec<_>>())
+            );
+        }
     }
 }

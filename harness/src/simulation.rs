@@ -2,11 +2,11 @@
 //! its particle buffer against the CPU reference ([`crate::particles`]) at the checkpoints.
 
 use crate::course::{SceneSpec, SimulationMode, SimulationSpec};
-use crate::particles::initial::{seeded, HardCase};
+use crate::particles::initial::{seeded, InitialCase};
 use crate::particles::policy::{check_run, Comparison, Policy};
 use crate::particles::stepper::Simulation;
 use crate::report::{CheckResult, Diagnosis};
-use anyhow::{bail, Context};
+use anyhow::bail;
 use headless::Particle;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
@@ -47,21 +47,9 @@ pub fn initial_state(sim: &SimulationSpec) -> anyhow::Result<Arc<Vec<Particle>>>
 }
 
 fn make_initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
-    let state = match sim.case.as_str() {
-        "random" => seeded(sim.particles as usize, sim.seed),
-        name => {
-            let case = HardCase::ALL
-                .into_iter()
-                .find(|c| c.name() == name)
-                .with_context(|| {
-                    let names: Vec<&str> = HardCase::ALL.iter().map(|c| c.name()).collect();
-                    format!(
-                        "unknown initial state '{name}'; there are: random, {}",
-                        names.join(", ")
-                    )
-                })?;
-            case.particles(sim.dt, &sim.effect_params(), sim.seed)
-        }
+    let state = match sim.case {
+        InitialCase::Random => seeded(sim.particles as usize, sim.seed),
+        InitialCase::Hard(case) => case.particles(sim.dt, &sim.effect_params(), sim.seed),
     };
     if state.len() != sim.particles as usize {
         bail!(
@@ -182,7 +170,7 @@ fn next_step(sim: &SimulationSpec) -> String {
     let formulas: Vec<&str> = sim
         .effects
         .iter()
-        .filter_map(|e| effect_formula(e))
+        .filter_map(|e| effect_formula(e.as_str()))
         .collect();
     if formulas.is_empty() {
         return "No common mistake matches: compare cs_main with the course's (section 15, step \

@@ -352,10 +352,10 @@ pub fn gpu_particles(
         simulation: Some(SimulationSpec {
             particles: count as u32,
             seed: 1,
-            case: "random".into(),
+            case: crate::particles::initial::InitialCase::Random,
             dt: SURVEY_DT,
             steps,
-            effects: vec!["integrate".into(), "bounce".into()],
+            effects: vec![EffectName::Integrate, EffectName::Bounce],
             mode: SimulationMode::EndOfRun,
             every: None,
             points: 0.0,

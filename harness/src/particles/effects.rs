@@ -152,6 +152,21 @@ impl fmt::Display for EffectName {
     }
 }
 
+impl AsRef<str> for EffectName {
+    fn as_ref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+/// Read from a course file through [`EffectName::parse`], so that a misspelt effect is refused
+/// when the course loads, with toml's file line and the did-you-mean and list of the parser.
+impl<'de> serde::Deserialize<'de> for EffectName {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        EffectName::parse(&name).map_err(serde::de::Error::custom)
+    }
+}
+
 /// Why a scene's effect list was refused.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum EffectError {

@@ -166,6 +166,67 @@ impl HardCase {
     }
 }
 
+/// A scene's initial state, as its `case` names it: `random` (the course's ranges, seeded), or
+/// a hard case by its name. Parsed when the course loads, so a misspelt name is refused there
+/// with its file and line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum InitialCase {
+    /// [`seeded`] with the scene's count and seed.
+    Random,
+    /// A [`HardCase`]'s particles.
+    Hard(HardCase),
+}
+
+impl InitialCase {
+    /// Its name in course files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            InitialCase::Random => "random",
+            InitialCase::Hard(case) => case.name(),
+        }
+    }
+}
+
+impl std::fmt::Display for InitialCase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for InitialCase {
+    type Err = String;
+
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        if name == "random" {
+            return Ok(InitialCase::Random);
+        }
+        HardCase::ALL
+            .into_iter()
+            .find(|c| c.name() == name)
+            .map(InitialCase::Hard)
+            .ok_or_else(|| {
+                let names: Vec<&str> = HardCase::ALL.iter().map(|c| c.name()).collect();
+                format!(
+                    "unknown initial state `{name}`; there are: random, {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+impl serde::Serialize for InitialCase {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for InitialCase {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
