@@ -474,6 +474,27 @@ fn compiler_message(line: &str, package: &str, submission: &Submission) -> Optio
     // A file the sandbox refused: say so in the course's words (sandbox.rs).
     let root = crate::workspace::Workspace::locate().root;
     let text = crate::sandbox::explain_compile_error(&text, Some(&root)).unwrap_or(text);
+    // `..Default::default()` in a struct that has no Default (the course prints one inside
+    // RenderPassColorAttachment): say what to write instead of only rustc's words.
+    if let Some(ty) = text
+        .strip_prefix("the trait bound `")
+        .and_then(|rest| rest.strip_suffix("` is not satisfied"))
+        .and_then(|bound| {
+            bound
+                .strip_suffix(": std::default::Default")
+                .or_else(|| bound.strip_suffix(": Default"))
+        })
+    {
+        let also = if ty.contains("RenderPassColorAttachment") {
+            " (for a RenderPassColorAttachment: view, resolve_target: None and ops)"
+        } else {
+            ""
+        };
+        hints.push(format!(
+            "`{ty}` has no Default in this wgpu, so `..Default::default()` cannot fill its other \
+             fields: write each field out{also}."
+        ));
+    }
     if text.contains("couldn't read") && text.contains(".wgsl") {
         hints.push(
             "the grader builds only src/: load shaders at run time with gpu.wgsl(\"shader.wgsl\") \

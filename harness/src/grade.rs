@@ -840,7 +840,14 @@ pub fn grade_scenes(
         let check = plan::scene_image(scene);
         let mut check = match scene.compare {
             CompareMode::Colour => {
-                colour::grade(check, actual, &expected[i], scene.tolerance.unwrap_or(2))
+                let tolerance = scene.tolerance.unwrap_or(2);
+                colour::grade(
+                    check,
+                    actual,
+                    &expected[i],
+                    tolerance,
+                    Some(exercise.target_format),
+                )
             }
             CompareMode::Points => match final_particles(scene, produced) {
                 Some(particles) => crate::compare::points::grade(check, actual, &particles),
@@ -866,8 +873,11 @@ pub fn grade_scenes(
                     first_scene,
                     turning,
                     target: Some(exercise.target_format),
+                    clears: exercise.framework.is_none(),
                 };
-                picture::grade(check, actual, &expected[i], &ctx)
+                let check = picture::grade(check, actual, &expected[i], &ctx);
+                // A bonus variant that changed nothing was not attempted.
+                crate::compare::variant::explain(check, i, exercise, scenes, images, expected)
             }
         };
         if check.passed {
@@ -915,6 +925,10 @@ pub fn grade_scenes(
     Ok(said_once(checks))
 }
 
+/// How a check whose cause an earlier one explains says so (the text report then leaves out its
+/// image paths: the first check's show the mistake).
+pub const SAME_MISTAKE: &str = "The same mistake as scene";
+
 /// One cause, said once: a failed check with the same kind, diagnosis and hints as an earlier
 /// one (ex5's wrong bounce axis fails every particle scene alike) keeps its own figures but
 /// points at the first for the explanation, instead of repeating it.
@@ -944,8 +958,10 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
                     ("particles", Some(end)) => check.message[..=end].to_string(),
                     _ => check.message.clone(),
                 };
+                // The code is for machines (it stays in `diagnosis`); the student reads the
+                // scene's name.
                 check.message = format!(
-                    "{} The same mistake as scene {at} (`{code}`): see its explanation above.",
+                    "{} {SAME_MISTAKE} {at}: see its explanation above.",
                     figures.trim_end()
                 );
                 check.hints.clear();

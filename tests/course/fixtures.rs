@@ -62,6 +62,24 @@ fn run_fixtures(exercise: &str) {
                     ));
                 }
             }
+            if let Some(words) = &expect.hint_contains {
+                let diagnostics = c["diagnostics"].as_array().cloned().unwrap_or_default();
+                let hints: Vec<&str> =
+                    c["hints"]
+                        .as_array()
+                        .into_iter()
+                        .flatten()
+                        .chain(diagnostics.iter().flat_map(|d| {
+                            d["hints"].as_array().map(|h| h.as_slice()).unwrap_or(&[])
+                        }))
+                        .filter_map(|h| h.as_str())
+                        .collect();
+                if !hints.iter().any(|h| h.contains(words.as_str())) {
+                    problems.push(format!(
+                        "check {name} has no hint with {words:?}: {hints:?}"
+                    ));
+                }
+            }
         }
         // One mistake, one screen: the text report a student reads for a fixture fits in
         // MAX_REPORT_LINES (rendered from this same report, as `check` prints it).

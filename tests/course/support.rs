@@ -67,6 +67,9 @@ pub struct Expect {
     pub diagnosis: Option<String>,
     /// Text the failing check's message must contain.
     pub message_contains: Option<String>,
+    /// Text one of the failing check's hints (its own or its diagnostics') must contain: the
+    /// next step the student is given.
+    pub hint_contains: Option<String>,
 }
 
 /// The result of one harness run.

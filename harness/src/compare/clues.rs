@@ -2,7 +2,9 @@
 //! the image alone cannot tell a culled triangle from one at w = 0, so the WGSL and the Rust are
 //! read for the one that applies. Only literal text is read (the vertex array written out as
 //! `position: [x, y, z]`, `front_face` and `cull_mode` as paths, the clip position as a
-//! `vec4f(..., w)` literal); anything else leaves the image's diagnosis as it was.
+//! `vec4f(..., w)` literal); anything else leaves the image's diagnosis as it was. The same
+//! reading explains pixels lit where no particle is (`stray_pixels`, Exercise 5): a pipeline
+//! whose `PrimitiveTopology` is not `PointList` joins the particles into lines or triangles.
 
 use crate::report::CheckResult;
 use crate::submission::SourceFile;
@@ -10,17 +12,124 @@ use crate::submission::SourceFile;
 /// A more specific cause for `nothing_drawn`: (code, why, hint).
 type Clue = (&'static str, String, String);
 
-/// Refines every `nothing_drawn` check in `checks` with the source's evidence.
+/// Refines every `nothing_drawn` check in `checks` with the source's evidence, and says why
+/// a `stray_pixels` check's pixels are lit when the source shows it.
 pub fn refine(checks: &mut [CheckResult], files: &[SourceFile]) {
-    let Some(clue) = find(files) else { return };
-    for check in checks
-        .iter_mut()
-        .filter(|c| c.diagnosis.as_deref() == Some("nothing_drawn"))
-    {
-        check.diagnosis = Some(clue.0.to_string());
-        check.message = format!("{} {}", check.message, clue.1);
-        check.hints = vec![clue.2.clone()];
+    if let Some(clue) = find(files) {
+        for check in checks
+            .iter_mut()
+            .filter(|c| c.diagnosis.as_deref() == Some("nothing_drawn"))
+        {
+            check.diagnosis = Some(clue.0.to_string());
+            check.message = format!("{} {}", check.message, clue.1);
+            check.hints = vec![clue.2.clone()];
+        }
     }
+    // Only the check that explains a cause gets the evidence: the later ones with the same
+    // cause point at it and carry no hints (`grade::said_once`).
+    let explains =
+        |c: &CheckResult, code: &str| c.diagnosis.as_deref() == Some(code) && !c.hints.is_empty();
+    if let Some((why, hint)) = not_cleared(files) {
+        for check in checks
+            .iter_mut()
+            .filter(|c| explains(c, "nothing_rendered"))
+        {
+            check.message = format!("{} {why}", check.message);
+            check.hints = vec![hint.clone()];
+        }
+    }
+    if let Some((why, hint)) = not_points(files) {
+        for check in checks
+            .iter_mut()
+            .filter(|c| explains(c, "stray_pixels") || explains(c, "particles_not_drawn"))
+        {
+            check.message = format!("{} {why}", check.message);
+            check.hints = vec![hint.clone()];
+        }
+    }
+    let rust = || files.iter().filter(|f| f.relative.ends_with(".rs"));
+    let written_late = rust_line(files, "write_buffer")
+        .zip(rust_line(files, ".submit("))
+        .filter(|((wf, wl), (sf, sl))| wf == sf && wl > sl);
+    if let Some(((file, line), (_, submitted))) = written_late {
+        for check in checks.iter_mut().filter(|c| explains(c, "ignores_time")) {
+            check.message = format!(
+                "{} {file}:{line} writes the uniform after line {submitted} submits the pass: the \
+                 draw has already been sent with the old value, and the grader renders one frame \
+                 per scene.",
+                check.message
+            );
+            check.hints = vec![
+                "Write the buffer first, before the pass and its submit: queue.write_buffer \
+                 takes effect at the next submit."
+                    .to_string(),
+            ];
+        }
+    } else if rust().next().is_some() && !rust().any(|f| contains(f, "write_buffer")) {
+        for check in checks.iter_mut().filter(|c| explains(c, "ignores_time")) {
+            check.message = format!(
+                "{} Your Rust never calls queue.write_buffer, so the uniform keeps the value it \
+                 was created with.",
+                check.message
+            );
+            check.hints = vec![
+                "In render, before the pass: gpu.queue.write_buffer(&buffer, 0, \
+                 bytemuck::cast_slice(&[frame.time])), with the buffer your bind group binds \
+                 (its usage needs UNIFORM | COPY_DST)."
+                    .to_string(),
+            ];
+        }
+    }
+}
+
+/// True when the file's text contains `needle`.
+fn contains(f: &SourceFile, needle: &str) -> bool {
+    String::from_utf8_lossy(&f.bytes).contains(needle)
+}
+
+/// A render pipeline that draws lines or triangles where points are wanted: (why, hint), when
+/// the Rust names a `PrimitiveTopology` and none of them is `PointList`.
+fn not_points(files: &[SourceFile]) -> Option<(String, String)> {
+    const TOPOLOGY: &str = "PrimitiveTopology::";
+    let rust: Vec<(&SourceFile, String)> = files
+        .iter()
+        .filter(|f| f.relative.ends_with(".rs"))
+        .map(|f| (f, String::from_utf8_lossy(&f.bytes).into_owned()))
+        .collect();
+    if rust
+        .iter()
+        .any(|(_, text)| text.contains("PrimitiveTopology::PointList"))
+    {
+        return None;
+    }
+    rust.iter().find_map(|(f, text)| {
+        text.lines().enumerate().find_map(|(i, line)| {
+            let code = line.split("//").next().unwrap_or("");
+            let at = code.find(TOPOLOGY)? + TOPOLOGY.len();
+            let name: String = code[at..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric())
+                .collect();
+            let joins = if name.starts_with("Line") {
+                "lines"
+            } else if name.starts_with("Triangle") {
+                "triangles"
+            } else {
+                return None;
+            };
+            Some((
+                format!(
+                    "{}:{} draws with PrimitiveTopology::{name}, which joins the particles into \
+                     {joins} instead of drawing each as a point.",
+                    f.display,
+                    i + 1
+                ),
+                "Set `topology: wgpu::PrimitiveTopology::PointList` in the render pipeline's \
+                 primitive state: each particle is one vertex, drawn as one pixel."
+                    .to_string(),
+            ))
+        })
+    })
 }
 
 /// The first clue the files give.
@@ -40,8 +149,90 @@ pub fn find(files: &[SourceFile]) -> Option<Clue> {
         }
     }
     for f in files.iter().filter(|f| f.relative.ends_with(".rs")) {
+        if let Some(clue) = too_few_vertices(&text(f), &f.display) {
+            return Some(clue);
+        }
         if let Some(clue) = culled(&text(f), &f.display) {
             return Some(clue);
+        }
+    }
+    None
+}
+
+/// A `draw(0..N, ...)` of fewer than three vertices: no triangle can be made of them.
+fn too_few_vertices(source: &str, display: &str) -> Option<Clue> {
+    source.lines().enumerate().find_map(|(i, line)| {
+        let code = line.split("//").next().unwrap_or("");
+        let at = code.find(".draw(0..")? + ".draw(0..".len();
+        let count: String = code[at..]
+            .chars()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
+        let n: u32 = count.parse().ok()?;
+        (n < 3).then(|| {
+            (
+                "too_few_vertices",
+                format!(
+                    "{display}:{} draws {n} vertices (draw(0..{n}, ...)): a triangle needs 3, so \
+                     nothing is drawn.",
+                    i + 1
+                ),
+                "Draw every vertex of VERTICES: draw(0..3, 0..1) for one triangle (the first \
+                 range is the vertices, the second the instances)."
+                    .to_string(),
+            )
+        })
+    })
+}
+
+/// The first line of a Rust file with `needle` outside a comment: (file, line).
+fn rust_line<'a>(files: &'a [SourceFile], needle: &str) -> Option<(&'a str, usize)> {
+    files
+        .iter()
+        .filter(|f| f.relative.ends_with(".rs"))
+        .find_map(|f| {
+            String::from_utf8_lossy(&f.bytes)
+                .lines()
+                .position(|l| l.split("//").next().unwrap_or("").contains(needle))
+                .map(|i| (f.display.as_str(), i + 1))
+        })
+}
+
+/// Why a target is still transparent black, from the render pass's load and store ops, or a
+/// missing submit.
+fn not_cleared(files: &[SourceFile]) -> Option<(String, String)> {
+    if rust_line(files, ".submit(").is_none() {
+        if let Some((file, line)) = rust_line(files, "finish()") {
+            return Some((
+                format!(
+                    "{file}:{line} finishes the encoder, but nothing submits it: recorded \
+                     commands run only once gpu.queue.submit hands them to the GPU."
+                ),
+                "Submit what you recorded: gpu.queue.submit(std::iter::once(encoder.finish()));"
+                    .to_string(),
+            ));
+        }
+    }
+    if let Some((file, line)) = rust_line(files, "StoreOp::Discard") {
+        return Some((
+            format!(
+                "{file}:{line} ends the pass with StoreOp::Discard: what the pass wrote, the \
+                 clear included, is thrown away."
+            ),
+            "Keep the pass's pixels: store: wgpu::StoreOp::Store.".to_string(),
+        ));
+    }
+    if rust_line(files, "LoadOp::Clear").is_none() {
+        if let Some((file, line)) = rust_line(files, "LoadOp::Load") {
+            return Some((
+                format!(
+                    "{file}:{line} starts the pass with LoadOp::Load, which keeps what the target \
+                     held (a fresh target: transparent black) instead of clearing it."
+                ),
+                "Clear instead: load: wgpu::LoadOp::Clear(wgpu::Color { r: ..., g: ..., b: ..., \
+                 a: 1.0 })."
+                    .to_string(),
+            ));
         }
     }
     None
@@ -217,5 +408,46 @@ cull_mode: Some(wgpu::Face::Back),";
             find(&[file("src/main.rs", &no_cull.replace("Ccw", "Cw"))]),
             None
         );
+    }
+
+    #[test]
+    fn a_short_draw_and_an_uncleared_pass_are_named_with_their_line() {
+        let short = format!("{RUST}\n    pass.draw(0..2, 0..1);");
+        let clue = find(&[file("src/main.rs", &short)]).unwrap();
+        assert_eq!(clue.0, "too_few_vertices");
+        assert!(clue.1.contains("main.rs:8 draws 2 vertices"), "{}", clue.1);
+        let fine = format!("{RUST}\n    pass.draw(0..3, 0..1);");
+        assert_eq!(find(&[file("src/main.rs", &fine)]), None);
+        let discard = "load: wgpu::LoadOp::Clear(c),\nstore: wgpu::StoreOp::Discard,";
+        let (why, _) = not_cleared(&[file("src/main.rs", discard)]).unwrap();
+        assert!(
+            why.contains("main.rs:2 ends the pass with StoreOp::Discard"),
+            "{why}"
+        );
+        let load = "load: wgpu::LoadOp::Load,\nstore: wgpu::StoreOp::Store,";
+        let (why, _) = not_cleared(&[file("src/main.rs", load)]).unwrap();
+        assert!(
+            why.contains("main.rs:1 starts the pass with LoadOp::Load"),
+            "{why}"
+        );
+        assert_eq!(
+            not_cleared(&[file("src/main.rs", "load: wgpu::LoadOp::Clear(c),")]),
+            None
+        );
+    }
+
+    #[test]
+    fn lines_where_points_are_wanted_are_named_with_their_line() {
+        let points =
+            "primitive: wgpu::PrimitiveState {\n    topology: wgpu::PrimitiveTopology::PointList,";
+        assert_eq!(not_points(&[file("src/main.rs", points)]), None);
+        let lines = points.replace("PointList", "LineList");
+        let (why, hint) = not_points(&[file("src/main.rs", &lines)]).unwrap();
+        assert!(
+            why.starts_with("exercises/ex2/src/main.rs:2 draws with PrimitiveTopology::LineList"),
+            "{why}"
+        );
+        assert!(hint.contains("PointList"), "{hint}");
+        assert_eq!(not_points(&[file("src/main.rs", "no pipeline")]), None);
     }
 }

@@ -2,8 +2,10 @@
 //! Exercise 1, where a fact (one pixel value) says more than an image metric.
 
 use super::diagnose::{channel_permutation, Permutation};
+use super::picture::stored_in;
 use super::{close, fraction_not, rgb};
 use crate::report::CheckResult;
+use headless::protocol::TargetFormat;
 use image::RgbaImage;
 
 /// Largest share of pixels allowed to differ from the top-left one in a "uniform" image.
@@ -31,13 +33,16 @@ fn map_bytes(p: [u8; 3], f: fn(f64) -> f64) -> [u8; 3] {
     p.map(|c| (f(c as f64 / 255.0) * 255.0).round().clamp(0.0, 255.0) as u8)
 }
 
-/// Grades a uniform-colour scene.
+/// Grades a uniform-colour scene. Colours are quoted as the bytes of `target`, the scene's
+/// target format, and say so (as `picture.rs` does).
 pub fn grade(
     check: CheckResult,
     actual: &RgbaImage,
     expected: &RgbaImage,
     tolerance: u8,
+    target: Option<TargetFormat>,
 ) -> CheckResult {
+    let stored = stored_in(target);
     let e = *expected.get_pixel(0, 0);
     let a = *actual.get_pixel(0, 0);
     let (a3, e3) = ([a[0], a[1], a[2]], [e[0], e[1], e[2]]);
@@ -45,8 +50,8 @@ pub fn grade(
     if uneven > UNIFORM_SLACK {
         return check
             .fail(format!(
-                "The target is not one colour: {:.1}% of pixels differ from the top-left one, {}. \
-                 Exercise 1 only clears: the whole target should be {}.",
+                "The target is not one colour: {:.1}% of pixels differ from the top-left one, \
+                 {}{stored}. Exercise 1 only clears: the whole target should be {}.",
                 uneven * 100.0,
                 rgb(a),
                 rgb(e)
@@ -83,9 +88,9 @@ pub fn grade(
     if close(a3, map_bytes(e3, linear_to_srgb), srgb_tolerance) {
         return check
             .fail(format!(
-                "The target is {}, but should be {}: your colour was gamma-encoded once too often. \
-                 The course's values {} are already sRGB-encoded, and this target \
-                 (Rgba8Unorm) stores them as written.",
+                "The target is {}{stored}, but should be {}: your colour was gamma-encoded once \
+                 too often. The course's values {} are already sRGB-encoded, and this target \
+                 stores them as written.",
                 rgb(a),
                 rgb(e),
                 clear(e3)
@@ -101,9 +106,9 @@ pub fn grade(
     if close(a3, map_bytes(e3, srgb_to_linear), srgb_tolerance) {
         return check
             .fail(format!(
-                "The target is {}, but should be {}: your clear values are cornflower blue \
-                 converted to linear light. That is right for an sRGB target, where the GPU \
-                 encodes on store, but this target (Rgba8Unorm) stores values as written.",
+                "The target is {}{stored}, but should be {}: your clear values are cornflower \
+                 blue converted to linear light. That is right for an sRGB target, where the GPU \
+                 encodes on store, but this target stores values as written.",
                 rgb(a),
                 rgb(e)
             ))
@@ -114,11 +119,12 @@ pub fn grade(
             ));
     }
     if let Some(p) = channel_permutation(a3, e3, tolerance) {
-        return swapped(check, p, a, e);
+        return swapped(check, p, a, e, &stored);
     }
     check
         .fail(format!(
-            "The target is {}, but should be {} (clear values {}). Your clear values look like {}.",
+            "The target is {}{stored}, but should be {} (clear values {}). Your clear values look \
+             like {}.",
             rgb(a),
             rgb(e),
             clear(e3),
@@ -133,10 +139,11 @@ fn swapped(
     p: Permutation,
     a: image::Rgba<u8>,
     e: image::Rgba<u8>,
+    stored: &str,
 ) -> CheckResult {
     check
         .fail(format!(
-            "The target is {}, but should be {}: {}.",
+            "The target is {}{stored}, but should be {}: {}.",
             rgb(a),
             rgb(e),
             p.describe()
@@ -159,8 +166,26 @@ mod tests {
             &solid(actual),
             &solid([100, 149, 237, 255]),
             2,
+            Some(TargetFormat::Rgba8Unorm),
         );
         (r.passed, r.diagnosis)
+    }
+
+    #[test]
+    fn colours_are_quoted_as_the_bytes_of_the_target() {
+        let r = grade(
+            CheckResult::new("scene:clear", "clear", 10.0),
+            &solid([255, 0, 0, 255]),
+            &solid([100, 149, 237, 255]),
+            2,
+            Some(TargetFormat::Rgba8Unorm),
+        );
+        assert!(
+            r.message
+                .starts_with("The target is rgb(255, 0, 0) (bytes of the Rgba8Unorm target), but"),
+            "{}",
+            r.message
+        );
     }
 
     #[test]
@@ -202,6 +227,7 @@ mod tests {
             &img,
             &solid([100, 149, 237, 255]),
             2,
+            Some(TargetFormat::Rgba8Unorm),
         );
         assert_eq!(r.diagnosis.as_deref(), Some("not_uniform"));
     }

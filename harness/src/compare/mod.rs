@@ -12,6 +12,7 @@ pub mod sdf;
 pub mod texture;
 pub mod tone;
 pub mod turn;
+pub mod variant;
 
 use image::{Rgba, RgbaImage};
 

@@ -31,10 +31,13 @@ pub struct PictureContext<'a> {
     pub turning: Option<super::turn::Turning>,
     /// The scene's target format, named where colours are quoted (they are the stored bytes).
     pub target: Option<headless::protocol::TargetFormat>,
+    /// The student's Rust clears the target (no framework runner draws the background), so a
+    /// background unlike the reference's is their clear colour.
+    pub clears: bool,
 }
 
 /// " (bytes of the Rgba8UnormSrgb target)", said after quoted colours.
-fn stored_in(target: Option<headless::protocol::TargetFormat>) -> String {
+pub(super) fn stored_in(target: Option<headless::protocol::TargetFormat>) -> String {
     match target {
         Some(format) => format!(" (bytes of the {format:?} target)"),
         None => String::new(),
@@ -134,6 +137,50 @@ pub fn grade(
     explain(check, &headline, actual, expected, ctx)
 }
 
+/// The right shape on another background: the clear colour differs. (why, hint), with the clear
+/// values that give the reference's background on this target.
+fn wrong_background(
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+    target: Option<headless::protocol::TargetFormat>,
+) -> Option<(String, String)> {
+    let (a, e) = (*actual.get_pixel(0, 0), *expected.get_pixel(0, 0));
+    let (own, theirs) = ([a[0], a[1], a[2]], [e[0], e[1], e[2]]);
+    if super::close(own, theirs, 2) {
+        return None;
+    }
+    let shape = Mask::drawn(actual, own).iou(&Mask::drawn(expected, theirs));
+    if shape < SAME_SHAPE_IOU {
+        return None;
+    }
+    // An sRGB target encodes the clear values on store: the bytes are their encoding.
+    let srgb = target == Some(headless::protocol::TargetFormat::Rgba8UnormSrgb);
+    let value = |byte: u8| {
+        let stored = byte as f64 / 255.0;
+        if srgb {
+            super::colour::srgb_to_linear(stored)
+        } else {
+            stored
+        }
+    };
+    Some((
+        format!(
+            "The shape is right, but the background is {} where the reference's is {}{}: the \
+             clear colour differs.",
+            rgb(a),
+            rgb(e),
+            stored_in(target)
+        ),
+        format!(
+            "Clear the render pass to the reference's background: LoadOp::Clear(wgpu::Color {{ r: \
+             {:.3}, g: {:.3}, b: {:.3}, a: 1.0 }}).",
+            value(e[0]),
+            value(e[1]),
+            value(e[2])
+        ),
+    ))
+}
+
 fn with_metrics(check: CheckResult, score: &ColourSsim, threshold: f64) -> CheckResult {
     check
         .metric("ssim", score.score())
@@ -199,6 +246,16 @@ fn explain(
             ))
             .diagnose("uniform")
             .hint("Check the clear colour of the render pass and that the draw call runs.");
+    }
+    if let Some(wrong) = ctx
+        .clears
+        .then(|| wrong_background(actual, expected, ctx.target))
+        .flatten()
+    {
+        return check
+            .fail(format!("{headline} {}", wrong.0))
+            .diagnose("wrong_background")
+            .hint(wrong.1);
     }
     if let Some((code, why, hint)) = super::texture::diagnose(ctx.texture, actual, expected) {
         return check

@@ -31,20 +31,37 @@ fn pixel(p: &Particle, width: u32, height: u32) -> Option<(u32, u32)> {
     Some((px as u32, py as u32))
 }
 
-/// The background: the most common colour where no particle is. When particles cover every
-/// pixel (1,000,003 of them on 256x256), the course's clear colour, black.
-fn background(image: &RgbaImage, occupied: &[bool]) -> [u8; 3] {
+/// The background: the most common colour where no particle is, other than the ink (the
+/// colour most particles' own pixels show): lines or shapes drawn between the particles can
+/// cover more of the free pixels than the clear colour does. When every free pixel is the ink,
+/// the image is one colour and that is the background; when particles cover every pixel
+/// (1,000,003 of them on 256x256), the course's clear colour, black.
+fn background(image: &RgbaImage, occupied: &[bool], graded: &[(u32, u32)]) -> [u8; 3] {
+    let colour = |p: &image::Rgba<u8>| [p[0], p[1], p[2]];
+    let most = |counts: HashMap<[u8; 3], usize>, not: Option<[u8; 3]>| {
+        counts
+            .into_iter()
+            .filter(|(c, _)| Some(*c) != not)
+            .max_by_key(|(_, n)| *n)
+            .map(|(c, _)| c)
+    };
+    let mut inks: HashMap<[u8; 3], usize> = HashMap::new();
+    for &(x, y) in graded {
+        *inks.entry(colour(image.get_pixel(x, y))).or_default() += 1;
+    }
+    let ink = most(inks, None);
     let mut counts: HashMap<[u8; 3], usize> = HashMap::new();
     for (p, taken) in image.pixels().zip(occupied) {
         if !taken {
-            *counts.entry([p[0], p[1], p[2]]).or_default() += 1;
+            *counts.entry(colour(p)).or_default() += 1;
         }
     }
-    counts
-        .into_iter()
-        .max_by_key(|(_, n)| *n)
-        .map(|(c, _)| c)
-        .unwrap_or([0, 0, 0])
+    let free = !counts.is_empty();
+    match most(counts, ink) {
+        Some(c) => c,
+        None if free => ink.unwrap_or([0, 0, 0]),
+        None => [0, 0, 0],
+    }
 }
 
 /// What to try when pixels are lit where no particle is. The framework hands every scene a fresh
@@ -107,7 +124,7 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
             }
         }
     }
-    let bg = background(image, &occupied);
+    let bg = background(image, &occupied, &graded);
     let drawn = |x: u32, y: u32| {
         let p = image.get_pixel(x, y);
         [p[0], p[1], p[2]] != bg
@@ -121,10 +138,11 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
         .flat_map(|y| (0..w).map(move |x| (x, y)))
         .filter(|&(x, y)| drawn(x, y))
         .collect();
-    let stray = lit
+    let strays: Vec<&(u32, u32)> = lit
         .iter()
         .filter(|&&(x, y)| !occupied[(y * w + x) as usize])
-        .count();
+        .collect();
+    let stray = strays.len();
     let shown_share = if graded.is_empty() {
         1.0
     } else {
@@ -158,9 +176,13 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
             );
     }
     if clean_share < REQUIRED {
+        // The first stray pixel, in reading order: somewhere to look in the actual image.
+        let (sx, sy) = strays.first().map_or((0, 0), |&&p| p);
         return check
             .fail(format!(
-                "{:.1}% of the drawn pixels have no particle near them (at most {:.0}% may).",
+                "Something besides the particles' points was drawn: {:.1}% of the drawn pixels \
+                 have no particle within a pixel of them (at most {:.0}% may), the first at \
+                 x {sx}, y {sy} (from the top left).",
                 (1.0 - clean_share) * 100.0,
                 (1.0 - REQUIRED) * 100.0
             ))
@@ -178,6 +200,39 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
 mod tests {
     use super::*;
     use image::Rgba;
+
+    #[test]
+    fn lines_over_most_of_the_free_pixels_are_strays_not_the_background() {
+        let particles: Vec<Particle> = (0..50)
+            .map(|i| Particle {
+                position: [-0.9 + 0.036 * i as f32, 0.0],
+                velocity: [0.0, 0.0],
+            })
+            .collect();
+        let (w, h) = (64, 64);
+        let green = Rgba([51, 204, 102, 255]);
+        // Lit everywhere but a black border: more green than black where no particle is.
+        let mut image = RgbaImage::from_pixel(w, h, green);
+        for i in 0..w {
+            for j in [0, 1, 2, h - 3, h - 2, h - 1] {
+                image.put_pixel(i, j, Rgba([0, 0, 0, 255]));
+            }
+        }
+        let check = grade(
+            CheckResult::new("scene:bounce", "bounce", 1.0),
+            &image,
+            &particles,
+        );
+        assert_eq!(
+            check.diagnosis.as_deref(),
+            Some("stray_pixels"),
+            "{check:?}"
+        );
+        // Nothing drawn on a grey clear: still one colour, the background.
+        let grey = RgbaImage::from_pixel(w, h, Rgba([89, 89, 89, 255]));
+        let check = grade(CheckResult::new("scene:b", "b", 1.0), &grey, &particles);
+        assert_eq!(check.diagnosis.as_deref(), Some("nothing_drawn"));
+    }
 
     #[test]
     fn stray_pixels_on_a_cleared_target_do_not_blame_the_clear() {

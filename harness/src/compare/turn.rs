@@ -23,7 +23,14 @@ pub struct Turning {
     pub actual: f64,
     /// The reference's.
     pub expected: f64,
+    /// The submission's angles lie on a steady turn (within [`STEADY_DEGREES`] of the fitted
+    /// line). Off it, the speed is an alias: a shape that turns over half a turn between two
+    /// scenes is seen turning by the remainder, in either direction.
+    pub steady: bool,
 }
+
+/// How far (degrees) a measured angle may lie from the fitted steady turn.
+const STEADY_DEGREES: f64 = 10.0;
 
 /// The best turn (degrees, counter-clockwise, in (-180, 180]) taking `from` onto `to` about the
 /// image centre, and its IoU.
@@ -90,6 +97,11 @@ pub fn best_turn(from: &Mask, to: &Mask, width: u32, height: u32) -> (f64, f64) 
 /// Degrees per second of the shape in `images` (time, image), measured against the first;
 /// `None` when fewer than two images, no time passes, or a shape is not the first one turned.
 pub fn speed(images: &[(f32, &RgbaImage)], background: [u8; 3]) -> Option<f64> {
+    fit(images, background).map(|(speed, _)| speed)
+}
+
+/// [`speed`] and the largest distance (degrees) of a measured angle from that steady turn.
+fn fit(images: &[(f32, &RgbaImage)], background: [u8; 3]) -> Option<(f64, f64)> {
     let (&(t0, first), rest) = images.split_first()?;
     let (width, height) = first.dimensions();
     let from = Mask::drawn(first, background);
@@ -119,7 +131,15 @@ pub fn speed(images: &[(f32, &RgbaImage)], background: [u8; 3]) -> Option<f64> {
     let (num, den) = unwrapped
         .iter()
         .fold((0.0, 0.0), |(n, d), (dt, a)| (n + dt * a, d + dt * dt));
-    (den > 0.0).then(|| num / den)
+    if den <= 0.0 {
+        return None;
+    }
+    let speed = num / den;
+    let off = unwrapped
+        .iter()
+        .map(|(dt, a)| (a - speed * dt).abs())
+        .fold(0.0, f64::max);
+    Some((speed, off))
 }
 
 /// The speed of the submission's shape and of the reference's, over the scenes given as
@@ -131,8 +151,12 @@ pub fn measure(scenes: &[(f32, &RgbaImage, &RgbaImage)]) -> Option<Turning> {
     let actual: Vec<(f32, &RgbaImage)> = scenes.iter().map(|(t, a, _)| (*t, *a)).collect();
     let expected: Vec<(f32, &RgbaImage)> = scenes.iter().map(|(t, _, e)| (*t, *e)).collect();
     let expected = speed(&expected, background)?;
-    let actual = speed(&actual, background)?;
-    Some(Turning { actual, expected })
+    let (actual, off) = fit(&actual, background)?;
+    Some(Turning {
+        actual,
+        expected,
+        steady: off <= STEADY_DEGREES,
+    })
 }
 
 /// A speed that is the reference's within this share counts as right (the fit is good to a
@@ -144,9 +168,28 @@ const FROZEN: f64 = 0.2;
 
 /// The diagnosis a speed gives, if it is not the reference's: (code, why, hint).
 pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
-    let Turning { actual, expected } = *turning;
+    let Turning {
+        actual,
+        expected,
+        steady,
+    } = *turning;
     if expected.abs() < 1.0 {
         return None;
+    }
+    if !steady {
+        return Some((
+            "rotation_speed",
+            format!(
+                "Your triangle turns, but its angles at the scene times fit no steady turn: it \
+                 turns by more than half a turn between two scenes (or not at a constant rate), \
+                 so how fast and which way cannot be seen. The course's turns {} per second.",
+                describe(expected)
+            ),
+            "Rotate by exactly `time` radians, and have the Rust write frame.time as it is \
+             (seconds, not milliseconds) into the uniform: check for a factor on the time or \
+             the angle."
+                .to_string(),
+        ));
     }
     let ratio = actual / expected;
     if (ratio - 1.0).abs() <= SAME_SPEED {
@@ -270,11 +313,29 @@ mod tests {
         assert!((speeds(2.0 * course) - 2.0 * course).abs() < 3.0);
     }
 
+    /// The largest distance (degrees) of the measured angles from their steady fit.
+    fn off_steady(rate: f64) -> f64 {
+        let times = [0.0f32, 1.0, 2.5, 4.0];
+        let images: Vec<RgbaImage> = times.iter().map(|t| triangle(rate * *t as f64)).collect();
+        let pairs: Vec<(f32, &RgbaImage)> = times.iter().copied().zip(images.iter()).collect();
+        fit(&pairs, BG).unwrap().1
+    }
+
+    #[test]
+    fn a_turn_faster_than_the_scenes_can_follow_is_not_steady() {
+        // A time written in milliseconds: 1000 radians per second.
+        let off = off_steady(1000f64.to_degrees());
+        assert!(off > STEADY_DEGREES, "{off}");
+        let off = off_steady(1f64.to_degrees());
+        assert!(off <= STEADY_DEGREES, "{off}");
+    }
+
     #[test]
     fn each_speed_mistake_is_named() {
         let course = 1f64.to_degrees();
         let code = |actual: f64| {
             diagnose(&Turning {
+                steady: true,
                 actual,
                 expected: course,
             })
@@ -286,6 +347,7 @@ mod tests {
         assert_eq!(code(2.0 * course), Some("rotation_speed"));
         assert_eq!(code(0.01), Some("ignores_time"));
         let (_, why, _) = diagnose(&Turning {
+            steady: true,
             actual: 1.0,
             expected: course,
         })

@@ -96,7 +96,7 @@ pub fn translate(text: &str) -> Translated {
             "untranslated",
             format!("wgpu rejected a call: {}", parsed.cause()),
             vec![format!(
-                "The error is in {}: the full wgpu message is below.",
+                "The error is in {}: wgpu's full message is quoted with it.",
                 where_(&parsed)
             )],
         ),
@@ -117,9 +117,28 @@ pub(crate) fn where_(p: &Parsed) -> String {
 }
 
 /// Translates the errors of one scene: follow-on errors (an invalid encoder, an invalid
-/// command buffer) are dropped when a real cause precedes them, and at most `limit` remain.
+/// command buffer, an object an earlier call failed to make) are dropped when a real cause
+/// precedes them, and at most `limit` remain.
 pub fn translate_all(errors: &[String], limit: usize) -> Vec<Translated> {
-    let all: Vec<Translated> = errors.iter().map(|e| translate(e)).collect();
+    // Once a `Device::create_*` call failed, its object is invalid, and every pass or command
+    // that uses it fails too: a bind group that could not be made cannot be set, so the draw
+    // then reports "no bind group at index 0", whose hint would blame a set_bind_group call
+    // the student wrote right. Those errors follow from the first; uploads and other creations
+    // are judged on their own.
+    let mut made_invalid = false;
+    let all: Vec<Translated> = errors
+        .iter()
+        .map(|e| {
+            let mut t = translate(e);
+            let call = Parsed::new(e).call;
+            let creates = call.starts_with("Device::create_");
+            if made_invalid && !creates && !call.starts_with("Queue::write") {
+                t.code = "follow_on";
+            }
+            made_invalid |= creates;
+            t
+        })
+        .collect();
     let has_cause = all.iter().any(|t| t.code != "follow_on");
     all.into_iter()
         .filter(|t| !has_cause || t.code != "follow_on")
@@ -172,6 +191,21 @@ mod tests {
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].code, "buffer_usage_missing");
         assert_eq!(translate_all(&[follow.to_string()], 4)[0].code, "follow_on");
+    }
+
+    #[test]
+    fn errors_that_use_an_object_a_failed_call_made_follow_from_it() {
+        let cause = "Validation Error\n\nCaused by:\n  In Device::create_bind_group, label = 'Time Bind Group'\n    Usage flags BufferUsages(COPY_DST | UNIFORM) of Buffer with 'Time Uniform Buffer' label do not contain required usage flags BufferUsages(STORAGE)\n";
+        let set = "Validation Error\n\nCaused by:\n  In RenderPass::end, label = 'Pass'\n    BindGroup with 'Time Bind Group' label is invalid\n";
+        let draw = "Validation Error\n\nCaused by:\n  In RenderPass::end, label = 'Pass'\n    In a draw command, kind: Draw\n    The current set RenderPipeline with 'P' label expects a BindGroup to be set at index 0\n";
+        let found = translate_all(&[cause.to_string(), set.to_string(), draw.to_string()], 4);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].code, "buffer_usage_missing");
+        // Without a failed creation before it, the draw's error is its own cause.
+        assert_eq!(
+            translate_all(&[draw.to_string()], 4)[0].code,
+            "bind_group_not_set"
+        );
     }
 
     #[test]

@@ -32,6 +32,14 @@ fn stage(p: &Parsed) -> String {
         .unwrap_or_else(|| "a".to_string())
 }
 
+/// "The vertex shader", or "A shader" when wgpu does not say which stage.
+fn the_stage(p: &Parsed) -> String {
+    match stage(p).as_str() {
+        "a" => "A shader".to_string(),
+        s => format!("The {s} shader"),
+    }
+}
+
 /// `@group(G) @binding(B)` from "ResourceBinding { group: G, binding: B }".
 fn resource(p: &Parsed) -> Option<(u64, u64)> {
     let line = p.line("ResourceBinding {")?;
@@ -68,6 +76,17 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             vec!["Fix the first wgpu error: this one only follows from it.".into()],
         ));
     }
+    // "RenderPipeline with 'Triangle Pipeline' label is invalid": the call that made it failed.
+    if cause.ends_with("label is invalid") {
+        return Some((
+            "follow_on",
+            format!(
+                "{} was used, but the call that made it failed",
+                cause.trim_end_matches(" is invalid")
+            ),
+            vec!["Fix the first wgpu error: this one only follows from it.".into()],
+        ));
+    }
     if let Some(name) = p
         .line("Unable to find entry point")
         .and_then(|l| between(l, "entry point '", "'"))
@@ -87,8 +106,8 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         return Some((
             "binding_missing_from_layout",
             format!(
-                "The {} shader uses `@group({g}) @binding({b})`, but the pipeline layout has no such binding",
-                stage(p)
+                "{} uses `@group({g}) @binding({b})`, but the pipeline layout has no such binding",
+                the_stage(p)
             ),
             vec![
                 format!("Create a BindGroupLayout with an entry `binding: {b}` and put it at index {g} of bind_group_layouts in the PipelineLayoutDescriptor."),
@@ -329,6 +348,13 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         }
         hints.push("An Rgba8 texture of W x H pixels needs 4 * W * H bytes, with bytes_per_row: Some(4 * W).".into());
         return Some(("copy_overrun", message, hints));
+    }
+    if p.mentions("Non-filterable float textures can't be sampled with a filtering sampler") {
+        return Some((
+            "texture_not_filterable",
+            "The texture's layout entry says it cannot be filtered (filterable: false), but the shader samples it with a Filtering sampler".into(),
+            vec!["In the texture's BindGroupLayoutEntry write `sample_type: wgpu::TextureSampleType::Float { filterable: true }` (or make the sampler's entry NonFiltering and both of its filters Nearest).".into()],
+        ));
     }
     None
 }

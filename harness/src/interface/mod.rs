@@ -124,7 +124,24 @@ pub fn check(shader: &ShaderFile, rust: &RustSide, vertex_files: usize) -> Vec<D
         vertex(shader, &inputs, layout, rust, &mut found);
     }
     let resources = shader_side::resources(shader.source, shader.module, shader.info);
-    bindings(&resources, rust, &mut found);
+    // A layout entry visible only to stages this file has no entry point for belongs to another
+    // pipeline (Exercise 5's compute layout, beside a render shader): not this file's to match.
+    let file_stages: Vec<Stage> = shader
+        .module
+        .entry_points
+        .iter()
+        .map(|ep| Stage::from_naga(ep.stage))
+        .collect();
+    let ours = |e: &&rust_side::LayoutEntry| {
+        e.visibility
+            .as_ref()
+            .is_none_or(|v| v.iter().any(|s| file_stages.contains(s)))
+    };
+    let own = RustSide {
+        entries: rust.entries.iter().filter(ours).cloned().collect(),
+        ..Default::default()
+    };
+    bindings(&resources, &own, &mut found);
     found
         .into_iter()
         .flat_map(|m| {
@@ -146,8 +163,11 @@ pub fn check(shader: &ShaderFile, rust: &RustSide, vertex_files: usize) -> Vec<D
                     Some(s) => format!("{} (the shader side is at {s})", m.message),
                     None => m.message.clone(),
                 })
-                .at(file.clone(), Some(*line), None)
-                .with_hint(m.hint.clone());
+                .at(file.clone(), Some(*line), None);
+                // The fix is said once, under the first of the two places.
+                if m.shader_line.is_none() {
+                    d = d.with_hint(m.hint.clone());
+                }
                 d.severity = m.severity;
                 out.push(d);
             }
@@ -338,7 +358,23 @@ fn bindings(resources: &[shader_side::Resource], rust: &RustSide, found: &mut Ve
                 ),
                 shader_line: Some(r.line),
                 rust: at(e),
-                hint: format!("make the entry's ty {}", kind.rust()),
+                // Either side may be the mistake: offer both, the layout's first (the course's
+                // Rust is usually right where a student edited the WGSL).
+                hint: match e.kind {
+                    Some(layout) => format!(
+                        "make the two agree: declare it {} in the shader, as the layout entry \
+                         says, or make the entry's ty {}{}",
+                        layout.wgsl(),
+                        kind.rust(),
+                        match kind {
+                            BindKind::Storage { .. } => {
+                                " (and give the buffer BufferUsages::STORAGE)"
+                            }
+                            _ => "",
+                        }
+                    ),
+                    None => format!("make the entry's ty {}", kind.rust()),
+                },
                 severity: Severity::Error,
             });
             continue;

@@ -24,10 +24,22 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
         if check.verdict == Verdict::Skipped && !said {
             reasons.push(&check.message);
         }
-        write_check(&mut out, check, style, !(check.passed || said));
+        // A bonus not attempted is its heading alone: its details would read as another
+        // mistake in the exercise (they stay in the JSON report and on the page).
+        let untried = check.bonus && !check.passed && bonus_status(check) == NOT_ATTEMPTED;
+        write_check(&mut out, check, style, !(check.passed || said || untried));
     }
+    // Full marks and yet not passed reads as a contradiction: when only checks without points
+    // failed (a gate such as the interface check), say so.
+    let only_gates = report
+        .checks
+        .iter()
+        .filter(|c| !c.passed && !c.bonus)
+        .all(|c| c.max_score == 0.0);
     let verdict = if report.passed {
         style.good("passed")
+    } else if only_gates {
+        style.bad("not passed: a check without points failed (✗ above)")
     } else {
         style.bad("not passed")
     };
@@ -79,12 +91,15 @@ pub fn score_line(report: &GradeReport) -> String {
     }
 }
 
+/// The mark of a bonus the submission did not try.
+const NOT_ATTEMPTED: &str = "bonus, not attempted";
+
 /// How an unpassed bonus check is marked: not a failure of the exercise. "not attempted" when
 /// the submission does not do what the bonus asks at all (the effect is missing, or the
-/// variant draws as the course's own scene), else "not passed".
+/// variant changed nothing: `compare/variant.rs`), else "not passed".
 fn bonus_status(check: &CheckResult) -> &'static str {
     match check.diagnosis.as_deref() {
-        Some("effect_missing" | "todo") => "bonus, not attempted",
+        Some("effect_missing" | "todo" | "variant_ignored") => NOT_ATTEMPTED,
         _ if check.verdict == Verdict::Skipped => "bonus, not run",
         _ => "bonus, not passed",
     }
@@ -164,7 +179,10 @@ pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
     for hint in &check.hints {
         let _ = writeln!(body, "hint: {hint}");
     }
-    for artifact in &check.artifacts {
+    // A check that points at an earlier one for its cause shows its figures only: its images
+    // stay in the JSON report and on the page, and the report for one mistake fits a screen.
+    let repeated = check.hints.is_empty() && check.message.contains(crate::grade::SAME_MISTAKE);
+    for artifact in check.artifacts.iter().filter(|_| !repeated) {
         let _ = writeln!(
             body,
             "{:<11} {}",
@@ -230,8 +248,8 @@ mod tests {
         let text = super::report(&report, &Style::plain());
         assert!(text.contains("  ✓ bonus: gravity [4/4]\n"), "{text}");
         assert!(
-            text.contains("  ○ bonus: drag [0/1] (bonus, not attempted)\n"),
-            "{text}"
+            text.contains("  ○ bonus: drag [0/1] (bonus, not attempted)\n  ○ bonus: attractor"),
+            "a bonus not attempted is its heading alone: {text}"
         );
         assert!(
             text.contains("  ○ bonus: attractor [0/1] (bonus, not passed)\n"),

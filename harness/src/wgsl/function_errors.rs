@@ -370,8 +370,16 @@ impl Fx<'_> {
         let name = {
             let dbg = format!("{fun:?}");
             let mut c = dbg.chars();
-            c.next()
-                .map_or(String::new(), |f| f.to_lowercase().chain(c).collect())
+            let name: String = c
+                .next()
+                .map_or(String::new(), |f| f.to_lowercase().chain(c).collect());
+            // naga's SmoothStep is WGSL's smoothstep (the other names keep WGSL's camel case:
+            // inverseSqrt, faceForward, countOneBits).
+            if name == "smoothStep" {
+                "smoothstep".to_string()
+            } else {
+                name
+            }
         };
         let types: Vec<String> = args.iter().map(|&a| self.ty(a)).collect();
         let bad = args
