@@ -131,6 +131,9 @@ diagnoses! {
     // Particles drawn (ex5).
     ParticlesNotDrawn = "particles_not_drawn", SCENE, "the image shows no point where the final particles are";
     StrayPixels = "stray_pixels", SCENE, "the image has points where no particle is";
+    VariantIgnored = "variant_ignored", SCENE, "a bonus scene's image is the submission's own image of another variant: `frame.variant` changed nothing (not attempted)";
+    WrongBackground = "wrong_background", SCENE, "the shape is right but the background differs from the reference's clear colour";
+    TooFewVertices = "too_few_vertices", SCENE, "the draw call asks for fewer vertices than the shape needs";
     // A post-processing chain (ex6).
     ChainDiffers = "chain_differs", SCENE, "the chain's final image differs: the failing passes are named";
     PassDiffers = "pass_differs", &["stage"], "a pass's output differs from the reference's and from every known mistake";
@@ -176,6 +179,7 @@ diagnoses! {
     EffectMissing = "effect_missing", &["particles"], "the particles move as without one of the scene's effects";
     // One wgpu error's cause (gpu_errors/rules.rs), under a gpu_validation_error check.
     FollowOn = "follow_on", WGPU_ERROR, "a wgpu error that only reports an earlier one";
+    TextureNotFilterable = "texture_not_filterable", WGPU_ERROR, "a filtering sampler is bound with a texture whose layout entry is not filterable";
     Untranslated = "untranslated", WGPU_ERROR, "a wgpu error no rule recognises (its text is shown as is)";
     EntryPointNotFound = "entry_point_not_found", WGPU_ERROR, "a pipeline names an entry point the shader does not have";
     BindingMissingFromLayout = "binding_missing_from_layout", WGPU_ERROR, "the shader uses a binding the pipeline layout lacks";
