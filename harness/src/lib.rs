@@ -19,7 +19,8 @@ pub mod integrity;
 pub mod interface;
 pub mod kata_state;
 pub mod markers;
-pub mod metric;
+/// The image metric lives in its own crate (crates/metric); this keeps `crate::metric::...`.
+pub use kata_metric as metric;
 pub mod page;
 pub mod particles;
 pub mod plan;

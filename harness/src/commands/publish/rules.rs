@@ -63,6 +63,7 @@ pub const TOP_LEVEL: &[(&str, Takes, &str)] = &[
         "keeps target/ and the kata state out of git",
     ),
     ("harness", BOTH, "the grader students run"),
+    ("crates", BOTH, "the grader's library crates (the image metric)"),
     ("headless", BOTH, "the framework every exercise links"),
     ("shaders", BOTH, "the framework's WGSL"),
     ("exercises", BOTH, "the stubs"),
@@ -110,6 +111,7 @@ pub const EXCLUDED: &[(&str, Takes, &str)] = &[
         "replays fuzz/, which no edition has",
     ),
     ("harness/tests", GRADESCOPE, "the grader's own tests"),
+    ("crates/metric/tests", GRADESCOPE, "the metric's own tests"),
     ("headless/tests", GRADESCOPE, "the framework's own tests"),
 ];
 
