@@ -328,3 +328,51 @@ fn constant_and_black_images_score_exactly_one_on_any_threads() {
         });
     }
 }
+
+/// The metric's graded region (kata-metric, vectorised, banded) is the one the diagnoses use
+/// (`compare::diagnose::Mask`, its union grown), and its tolerance is theirs.
+#[test]
+fn the_graded_region_is_the_diagnoses_mask_union_grown() {
+    use harness::compare::diagnose::Mask;
+    use harness::metric::region::{drawn_either_grown, DRAWN_LEVELS};
+    let mut rng = Rng(0x2545_f491);
+    for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48), (300, 257)] {
+        for density in [1u64, 20, 200] {
+            // Mostly the background (40, 50, 60) within a few levels, some drawn, some exactly
+            // at the tolerance.
+            let mut random = || {
+                RgbaImage::from_fn(w, h, |_, _| {
+                    let v = rng.next();
+                    let d = if v % 1000 < density {
+                        (v >> 10) as u8
+                    } else {
+                        ((v >> 10) % 17) as u8
+                    };
+                    let mut p = [40u8, 50, 60, 255];
+                    let c = ((v >> 20) % 3) as usize;
+                    p[c] = if v & (1 << 30) != 0 {
+                        p[c].saturating_add(d)
+                    } else {
+                        p[c].saturating_sub(d)
+                    };
+                    Rgba(p)
+                })
+            };
+            let (a, b) = (random(), random());
+            let bg = [40, 50, 60];
+            let (ma, mb) = (Mask::drawn(&a, bg), Mask::drawn(&b, bg));
+            for radius in [0u32, 1, 5, 30] {
+                let want = ma.union_grown(&mb, radius);
+                for threads in [1, 2, 3] {
+                    let got = with_threads(threads, || {
+                        drawn_either_grown(&a, &b, bg, DRAWN_LEVELS, radius as usize)
+                    });
+                    assert_eq!(
+                        got, want,
+                        "{w}x{h}, density {density}, radius {radius}, {threads} threads"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -24,8 +24,44 @@ pub fn region_and_whole_ssim(
     ssim_rgb_region_and_whole(a, b, region)
 }
 
+/// Radius by which the drawn region is grown: the SSIM window's, so that edges count.
+pub const REGION_GROWTH: usize = 5;
+
+/// What grading computes for a scene, `(graded, whole)`: canonical SSIM per channel over
+/// [`graded_region`] and over the whole image, from one SSIM map per channel. The harness's
+/// `compare::picture::graded_and_whole_ssim` is the same (its tests/ssim_reference.rs holds
+/// them equal); the bench times this.
+pub fn graded_and_whole(
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    if actual.dimensions() != expected.dimensions() {
+        return Err(SsimError::SizeMismatch {
+            a: actual.dimensions(),
+            b: expected.dimensions(),
+        });
+    }
+    // Below one window there is no score; say so before reading the corner (a 0x0 image has
+    // none).
+    let (width, height) = (expected.width() as usize, expected.height() as usize);
+    if width < 11 || height < 11 {
+        return Err(SsimError::TooSmall { width, height });
+    }
+    region_and_whole_ssim(actual, expected, &graded_region(actual, expected))
+}
+
+/// The region grading averages over: drawn in either image against the background the
+/// reference (`expected`) shows at its corner, grown by [`REGION_GROWTH`]. Panics if the
+/// images differ in size or are empty.
+pub fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Vec<bool> {
+    let bg = expected.get_pixel(0, 0);
+    let background = [bg[0], bg[1], bg[2]];
+    drawn_either_grown(actual, expected, background, DRAWN_LEVELS, REGION_GROWTH)
+}
+
 /// How far (in levels, in any channel) a pixel may be from the background and still count as
-/// background: `compare::diagnose::Mask::drawn`'s tolerance (a test holds them equal).
+/// background: the harness's `compare::diagnose::Mask::drawn` tolerance (its
+/// tests/ssim_reference.rs holds them equal).
 pub const DRAWN_LEVELS: u8 = 8;
 
 /// The region grading averages over: the pixels drawn in `a` or `b` (some channel more than
@@ -132,42 +168,66 @@ fn in_bands(
 mod tests {
     use super::*;
 
+    /// The definition, by brute force: drawn (some channel more than `levels` from the
+    /// background) in either image anywhere within `radius` in both directions.
+    fn definition(a: &RgbaImage, b: &RgbaImage, bg: [u8; 3], radius: i64) -> Vec<bool> {
+        let (w, h) = (i64::from(a.width()), i64::from(a.height()));
+        let drawn = |img: &RgbaImage, x: i64, y: i64| {
+            let p = img.get_pixel(x as u32, y as u32);
+            (0..3).any(|c| p[c].abs_diff(bg[c]) > DRAWN_LEVELS)
+        };
+        let mut out = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let mut any = false;
+                for yy in (y - radius).max(0)..=(y + radius).min(h - 1) {
+                    for xx in (x - radius).max(0)..=(x + radius).min(w - 1) {
+                        any |= drawn(a, xx, yy) || drawn(b, xx, yy);
+                    }
+                }
+                out.push(any);
+            }
+        }
+        out
+    }
+
+    /// Images mostly at the background (40, 50, 60) within a few levels, some drawn, some
+    /// exactly at the tolerance; `density` per mille drawn.
+    fn speckled(w: u32, h: u32, density: u32, state: &mut u32) -> RgbaImage {
+        RgbaImage::from_fn(w, h, |_, _| {
+            *state ^= *state << 13;
+            *state ^= *state >> 17;
+            *state ^= *state << 5;
+            let d = if *state % 1000 < density {
+                (*state >> 10) as u8
+            } else {
+                ((*state >> 10) % 17) as u8
+            };
+            let c = ((*state >> 20) % 3) as usize;
+            let mut p = [40u8, 50, 60, 255];
+            p[c] = if *state & (1 << 30) != 0 {
+                p[c].saturating_add(d)
+            } else {
+                p[c].saturating_sub(d)
+            };
+            image::Rgba(p)
+        })
+    }
+
     #[test]
-    fn drawn_either_grown_is_the_masks_union_grown() {
-        use crate::compare::diagnose::Mask;
+    fn drawn_either_grown_is_the_definition_on_any_threads() {
+        // The harness holds it equal to `compare::diagnose::Mask` too (tests/ssim_reference.rs).
         let mut state = 0x2545_f491_u32;
-        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48), (300, 257)] {
+        for (w, h) in [(1, 1), (3, 17), (11, 11), (20, 9), (64, 48), (97, 41)] {
             for density in [1u32, 20, 200] {
-                let mut random = || {
-                    RgbaImage::from_fn(w, h, |_, _| {
-                        state ^= state << 13;
-                        state ^= state >> 17;
-                        state ^= state << 5;
-                        // Mostly the background (40, 50, 60) within a few levels, some drawn,
-                        // some exactly at the tolerance.
-                        let d = if state % 1000 < density {
-                            (state >> 10) as u8
-                        } else {
-                            ((state >> 10) % 17) as u8
-                        };
-                        let c = ((state >> 20) % 3) as usize;
-                        let mut p = [40u8, 50, 60, 255];
-                        p[c] = if state & (1 << 30) != 0 {
-                            p[c].saturating_add(d)
-                        } else {
-                            p[c].saturating_sub(d)
-                        };
-                        image::Rgba(p)
-                    })
-                };
-                let (a, b) = (random(), random());
+                let a = speckled(w, h, density, &mut state);
+                let b = speckled(w, h, density, &mut state);
                 let bg = [40, 50, 60];
-                let (ma, mb) = (Mask::drawn(&a, bg), Mask::drawn(&b, bg));
-                for radius in [0u32, 1, 5, 30] {
-                    let want = ma.union_grown(&mb, radius);
+                for radius in [0usize, 1, 5, 30] {
+                    let want = definition(&a, &b, bg, radius as i64);
                     for threads in [1, 2, 3] {
-                        let got = crate::metric::ssim::with_threads(threads, || {
-                            drawn_either_grown(&a, &b, bg, DRAWN_LEVELS, radius as usize)
+                        let got = crate::ssim::with_threads(threads, || {
+                            drawn_either_grown(&a, &b, bg, DRAWN_LEVELS, radius)
                         });
                         assert_eq!(
                             got, want,

@@ -54,18 +54,11 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-/// Window radius: skimage uses `int(truncate * sigma + 0.5)` = `int(3.5 * 1.5 + 0.5)` = 5.
-const RADIUS: usize = 5;
-/// Window width, 2 * RADIUS + 1.
-const WIN: usize = 2 * RADIUS + 1;
-/// Gaussian sigma of the canonical window.
-const SIGMA: f64 = 1.5;
-/// (K1 * L)^2 with K1 = 0.01, L = 255.
-const C1: f32 = 6.5025;
-/// (K2 * L)^2 with K2 = 0.03, L = 255.
-const C2: f32 = 58.5225;
-/// Number of moment maps filtered: a, b, a*a + b*b, (a - b)^2.
-const MAPS: usize = 4;
+use crate::filter::{
+    fast_sum, row_sums, run_bands, threads_for, Band, Channel, Planes, Rows, Sink, Workspace,
+    RADIUS, THREADS, WIN,
+};
+use crate::simd;
 
 /// Why an SSIM could not be computed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -149,12 +142,12 @@ pub fn ssim_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<f
     check_plane(a, b, width, height)?;
     let shift = shift_for(fast_sum(a) + fast_sum(b), a.len());
     let (ow, oh) = (width - 2 * RADIUS, height - 2 * RADIUS);
-    let load = plane_rows(a, b, width);
+    let planes = Planes { a, b, width };
     let mut rows = vec![0.0f64; oh];
     run_bands(&mut rows, 1, threads_for(ow, oh), |work, first, band| {
-        filter_band(work, width, first, band.len(), shift, &load, |r, row| {
-            band[r - first] = fast_sum(row);
-        });
+        let count = band.len();
+        let sink = PlaneSums { first, band };
+        band_on(work, width, first, count, shift, &planes, sink);
     });
     Ok(mean_of(in_order(&rows), width, height))
 }
@@ -165,12 +158,11 @@ pub fn ssim_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<Ssi
     let (ow, oh) = (width - 2 * RADIUS, height - 2 * RADIUS);
     let mut values = vec![0.0f32; ow * oh];
     let shift = shift_for(fast_sum(a) + fast_sum(b), a.len());
-    let load = plane_rows(a, b, width);
+    let planes = Planes { a, b, width };
     run_bands(&mut values, ow, threads_for(ow, oh), |work, first, band| {
         let count = band.len() / ow;
-        filter_band(work, width, first, count, shift, &load, |r, row| {
-            band[(r - first) * ow..][..ow].copy_from_slice(row);
-        });
+        let sink = MapRows { first, band, ow };
+        band_on(work, width, first, count, shift, &planes, sink);
     });
     Ok(SsimMap {
         width: ow,
@@ -264,20 +256,38 @@ fn rgb_over(
     };
     let mut rows = vec![RowSums::default(); oh];
     run_bands(&mut rows, 1, threads_for(ow, oh), |work, first, band| {
-        for (c, &shift) in shifts.iter().enumerate() {
-            let load = |y: usize, pa: &mut [f32], pb: &mut [f32]| {
-                let row = 4 * width * y..4 * width * (y + 1);
-                unpack_channel(c, &raw_a[row.clone()], pa);
-                unpack_channel(c, &raw_b[row], pb);
-            };
-            filter_band(work, width, first, band.len(), shift, &load, |r, row| {
-                let sums = &mut band[r - first];
-                sums.total[c] = fast_sum(row);
-                if let Some(mask) = mask(r) {
-                    sums.inside[c] = masked_sum(row, mask);
-                }
-            });
-        }
+        let count = band.len();
+        let (a, b) = (raw_a.as_slice(), raw_b.as_slice());
+        let red = Channel::<0> { a, b, width };
+        band_on(
+            work,
+            width,
+            first,
+            count,
+            shifts[0],
+            &red,
+            ChannelSums::new(first, band, 0, region, width),
+        );
+        let green = Channel::<1> { a, b, width };
+        band_on(
+            work,
+            width,
+            first,
+            count,
+            shifts[1],
+            &green,
+            ChannelSums::new(first, band, 1, region, width),
+        );
+        let blue = Channel::<2> { a, b, width };
+        band_on(
+            work,
+            width,
+            first,
+            count,
+            shifts[2],
+            &blue,
+            ChannelSums::new(first, band, 2, region, width),
+        );
     });
     let count: usize = (0..oh)
         .filter_map(mask)
@@ -299,30 +309,98 @@ fn rgb_over(
     Ok((colour(false), colour(true)))
 }
 
+/// Runs one band of the filter at the best vector width ([`simd::run`]).
+fn band_on<R: Rows, S: Sink>(
+    work: &mut Workspace,
+    width: usize,
+    first: usize,
+    count: usize,
+    shift: f32,
+    rows: &R,
+    sink: S,
+) {
+    simd::run(Band {
+        work,
+        width,
+        first,
+        count,
+        shift,
+        rows,
+        sink,
+    });
+}
+
+/// Each map row's sum, for [`ssim_plane`].
+struct PlaneSums<'a> {
+    first: usize,
+    band: &'a mut [f64],
+}
+
+impl Sink for PlaneSums<'_> {
+    #[inline(always)]
+    fn take(&mut self, r: usize, values: &[f32]) {
+        self.band[r - self.first] = fast_sum(values);
+    }
+}
+
+/// The map itself, for [`ssim_map`].
+struct MapRows<'a> {
+    first: usize,
+    band: &'a mut [f32],
+    ow: usize,
+}
+
+impl Sink for MapRows<'_> {
+    #[inline(always)]
+    fn take(&mut self, r: usize, values: &[f32]) {
+        self.band[(r - self.first) * self.ow..][..self.ow].copy_from_slice(values);
+    }
+}
+
+/// Channel `c`'s sums of each map row, over all of it and over the region, for [`rgb_over`].
+struct ChannelSums<'a> {
+    first: usize,
+    band: &'a mut [RowSums],
+    c: usize,
+    region: Option<&'a [bool]>,
+    width: usize,
+}
+
+impl<'a> ChannelSums<'a> {
+    fn new(
+        first: usize,
+        band: &'a mut [RowSums],
+        c: usize,
+        region: Option<&'a [bool]>,
+        width: usize,
+    ) -> Self {
+        ChannelSums {
+            first,
+            band,
+            c,
+            region,
+            width,
+        }
+    }
+}
+
+impl Sink for ChannelSums<'_> {
+    #[inline(always)]
+    fn take(&mut self, r: usize, values: &[f32]) {
+        // Map row r is centred on image row r + RADIUS, column x on x + RADIUS.
+        let start = (r + RADIUS) * self.width + RADIUS;
+        let mask = self.region.and_then(|m| m.get(start..start + values.len()));
+        let (total, inside) = row_sums(values, mask);
+        let sums = &mut self.band[r - self.first];
+        sums.total[self.c] = total;
+        sums.inside[self.c] = inside;
+    }
+}
+
 /// The sum of per-row sums, top to bottom: the same order whatever the bands were, so the
 /// result does not depend on the number of threads.
 fn in_order(rows: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) -> f64 {
     rows.into_iter().fold(0.0, |total, s| total + *s.borrow())
-}
-
-/// The sum of the values whose mask entry is true, in f64, eight lanes at a time without a
-/// branch (a masked-out value adds 0.0).
-fn masked_sum(row: &[f32], mask: &[bool]) -> f64 {
-    let mask = &mask[..row.len()];
-    let mut acc = [0.0f64; 8];
-    let (values, masks) = (row.chunks_exact(8), mask.chunks_exact(8));
-    let tail: f64 = values
-        .remainder()
-        .iter()
-        .zip(masks.remainder())
-        .map(|(&v, &m)| if m { f64::from(v) } else { 0.0 })
-        .sum();
-    for (v, m) in values.zip(masks) {
-        for ((s, &v), &m) in acc.iter_mut().zip(v).zip(m) {
-            *s += if m { f64::from(v) } else { 0.0 };
-        }
-    }
-    acc.iter().sum::<f64>() + tail
 }
 
 /// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
@@ -343,21 +421,6 @@ fn channel_sums(raw: &[u8]) -> [u64; 3] {
     total
 }
 
-/// Converts channel `c` of an RGBA8 row into f32. Dispatching to a constant channel index
-/// lets the compiler drop the bounds check and vectorise the strided load.
-fn unpack_channel(c: usize, src: &[u8], out: &mut [f32]) {
-    fn unpack<const C: usize>(src: &[u8], out: &mut [f32]) {
-        for (o, px) in out.iter_mut().zip(src.chunks_exact(4)) {
-            *o = f32::from(px[C]);
-        }
-    }
-    match c {
-        0 => unpack::<0>(src, out),
-        1 => unpack::<1>(src, out),
-        _ => unpack::<2>(src, out),
-    }
-}
-
 fn check_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<(), SsimError> {
     if width < WIN || height < WIN {
         return Err(SsimError::TooSmall { width, height });
@@ -373,18 +436,6 @@ fn check_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<(), 
     }
 }
 
-/// Row loader for two row-major planes.
-fn plane_rows<'p>(
-    a: &'p [f32],
-    b: &'p [f32],
-    width: usize,
-) -> impl Fn(usize, &mut [f32], &mut [f32]) + Sync + 'p {
-    move |y, pa, pb| {
-        pa.copy_from_slice(&a[y * width..][..width]);
-        pb.copy_from_slice(&b[y * width..][..width]);
-    }
-}
-
 /// The shared cancellation shift: the mean of both planes, rounded to an integer so that
 /// integer samples stay exact after shifting. Symmetric in a and b.
 fn shift_for(sum_of_both: f64, pixels: usize) -> f32 {
@@ -397,287 +448,10 @@ fn mean_of(total: f64, width: usize, height: usize) -> f64 {
     total / ((width - 2 * RADIUS) * (height - 2 * RADIUS)) as f64
 }
 
-/// Sums in f64 with eight independent accumulators (so it vectorises and is not bound by the
-/// latency of one serial add chain). Sums of 1.0s stay exact integers.
-fn fast_sum(row: &[f32]) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let chunks = row.chunks_exact(8);
-    let tail = chunks.remainder();
-    for c in chunks {
-        for (s, &v) in acc.iter_mut().zip(c) {
-            *s += f64::from(v);
-        }
-    }
-    let tail: f64 = tail.iter().map(|&v| f64::from(v)).sum();
-    acc.iter().sum::<f64>() + tail
-}
-
-/// Scratch buffers, sized on first use and reusable across planes of the same size.
-#[derive(Default)]
-struct Workspace {
-    /// One input row of each moment map (shifted a, b, a*a + b*b, (a - b)^2), `MAPS * width`.
-    products: Vec<f32>,
-    /// Horizontally filtered rows, a ring of SLOTS slots, each `MAPS * ow`.
-    ring: Vec<f32>,
-    /// Vertically filtered moments for the current pair of output rows, `2 * MAPS * ow`.
-    moments: Vec<f32>,
-    /// SSIM of the current output row, `ow`.
-    out: Vec<f32>,
-}
-
-/// The normalised 11-tap Gaussian, folded by symmetry: `w[k]` multiplies the two samples at
-/// distance `RADIUS - k` from the centre, `w[RADIUS]` the centre. Weights are computed in
-/// f64 exactly as scipy.ndimage does (exp(-x^2 / (2 sigma^2)), divided by the sum), then
-/// rounded to f32.
-fn half_kernel() -> [f32; RADIUS + 1] {
-    let full: [f64; WIN] = std::array::from_fn(|i| {
-        let x = i as f64 - RADIUS as f64;
-        (-0.5 / (SIGMA * SIGMA) * x * x).exp()
-    });
-    let sum: f64 = full.iter().sum();
-    let mut w = [0.0f32; RADIUS + 1];
-    for (k, wk) in w.iter_mut().enumerate() {
-        *wk = (full[k] / sum) as f32;
-    }
-    w
-}
-
-/// out[x] = sum over the 11 taps of w * s_k[x], where `s` are the 11 tap-aligned inputs
-/// (s[k][x] is the sample at offset k - 5 from the centre of output x). Symmetric folding
-/// halves the multiplies; slicing every input to `out.len()` lets the compiler drop bounds
-/// checks and vectorise the loop.
-#[inline(always)]
-fn taps11(out: &mut [f32], s: [&[f32]; WIN], w: &[f32; RADIUS + 1]) {
-    let n = out.len();
-    let [s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10] = s.map(|r| &r[..n]);
-    let [w0, w1, w2, w3, w4, w5] = *w;
-    for x in 0..n {
-        out[x] = w0 * (s0[x] + s10[x])
-            + w1 * (s1[x] + s9[x])
-            + w2 * (s2[x] + s8[x])
-            + w3 * (s3[x] + s7[x])
-            + w4 * (s4[x] + s6[x])
-            + w5 * s5[x];
-    }
-}
-
-/// Ring slots: one more than the window, so two output rows can be filtered together.
-const SLOTS: usize = WIN + 1;
-
-/// Two vertically adjacent outputs at once: `out0` from taps s[0..11], `out1` from s[1..12].
-/// They share 10 of their 12 input rows, so this needs 12 loads per pair instead of 22.
-#[inline(always)]
-fn taps11_pair(out0: &mut [f32], out1: &mut [f32], s: [&[f32]; SLOTS], w: &[f32; RADIUS + 1]) {
-    let n = out0.len();
-    let out1 = &mut out1[..n];
-    let [s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11] = s.map(|r| &r[..n]);
-    let [w0, w1, w2, w3, w4, w5] = *w;
-    for x in 0..n {
-        out0[x] = w0 * (s0[x] + s10[x])
-            + w1 * (s1[x] + s9[x])
-            + w2 * (s2[x] + s8[x])
-            + w3 * (s3[x] + s7[x])
-            + w4 * (s4[x] + s6[x])
-            + w5 * s5[x];
-        out1[x] = w0 * (s1[x] + s11[x])
-            + w1 * (s2[x] + s10[x])
-            + w2 * (s3[x] + s9[x])
-            + w3 * (s4[x] + s8[x])
-            + w4 * (s5[x] + s7[x])
-            + w5 * s6[x];
-    }
-}
-
-/// Most threads one SSIM uses.
-const MAX_THREADS: usize = 8;
-/// Output pixels per channel below which a band is not worth a thread of its own (spawning
-/// and joining one costs tens of microseconds; filtering 2^14 pixels of three channels, about
-/// half a millisecond). A 256x256 scene gets two bands.
-const MIN_BAND_PIXELS: usize = 1 << 14;
-
-thread_local! {
-    /// [`with_threads`]'s limit for SSIMs computed on this thread.
-    static THREADS: std::cell::Cell<Option<usize>> = const { std::cell::Cell::new(None) };
-    /// One workspace per band, kept between calls on this thread (the batch path then
-    /// allocates no scratch per image); spawned band threads borrow theirs from here.
-    static POOL: std::cell::RefCell<Vec<Workspace>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// How many row bands (threads) to split an `ow` x `oh` map into: [`with_threads`]'s number
-/// where one is set, else the cores available (at most [`MAX_THREADS`]), none smaller than
-/// [`MIN_BAND_PIXELS`].
-fn threads_for(ow: usize, oh: usize) -> usize {
-    static AVAILABLE: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    let available = *AVAILABLE
-        .get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .min(&MAX_THREADS);
-    match THREADS.with(|t| t.get()) {
-        Some(forced) => forced.min(oh).max(1),
-        None => available.min((ow * oh) / MIN_BAND_PIXELS).min(oh).max(1),
-    }
-}
-
-/// Splits `out` (`per_row` entries per map row) into `threads` bands of consecutive rows and
-/// calls `f(workspace, first_row, band)` for each, the first on this thread and the others on
-/// scoped threads. Every row's values are computed the same way whatever band it falls in.
-fn run_bands<T: Send>(
-    out: &mut [T],
-    per_row: usize,
-    threads: usize,
-    f: impl Fn(&mut Workspace, usize, &mut [T]) + Sync,
-) {
-    let oh = out.len() / per_row.max(1);
-    let threads = threads.clamp(1, oh.max(1));
-    POOL.with_borrow_mut(|pool| {
-        if pool.len() < threads {
-            pool.resize_with(threads, Workspace::default);
-        }
-        if threads == 1 {
-            f(&mut pool[0], 0, out);
-            return;
-        }
-        let f = &f;
-        std::thread::scope(|scope| {
-            let (mut rest, mut first) = (out, 0);
-            let mut own = None;
-            for (b, work) in pool.iter_mut().take(threads).enumerate() {
-                let end = (b + 1) * oh / threads;
-                let (band, tail) = std::mem::take(&mut rest).split_at_mut((end - first) * per_row);
-                if b == 0 {
-                    own = Some((work, band));
-                } else {
-                    scope.spawn(move || f(work, first, band));
-                }
-                (rest, first) = (tail, end);
-            }
-            if let Some((work, band)) = own {
-                f(work, 0, band);
-            }
-        });
-    });
-}
-
-/// Runs the separable filter for map rows `first..first + count` and calls `sink(r, values)`
-/// with each map row's SSIM values, top to bottom; the band reads image rows `first..first +
-/// count + 10`. `load(y, a_row, b_row)` writes image row y of each image (values in 0..=255);
-/// `shift` is subtracted from both before forming moments. The caller has validated sizes.
-fn filter_band(
-    work: &mut Workspace,
-    width: usize,
-    first: usize,
-    count: usize,
-    shift: f32,
-    load: &impl Fn(usize, &mut [f32], &mut [f32]),
-    mut sink: impl FnMut(usize, &[f32]),
-) {
-    let ow = width - 2 * RADIUS;
-    let w = half_kernel();
-    // Offset of map m of input row y in the ring.
-    let at = |y: usize, m: usize| ((y % SLOTS) * MAPS + m) * ow;
-
-    work.products.resize(MAPS * width, 0.0);
-    work.ring.resize(SLOTS * MAPS * ow, 0.0);
-    work.moments.resize(2 * MAPS * ow, 0.0);
-    work.out.resize(ow, 0.0);
-
-    for y in first..first + count + 2 * RADIUS {
-        // Moment maps of input row y, shifted.
-        {
-            let (pa, rest) = work.products.split_at_mut(width);
-            let (pb, rest) = rest.split_at_mut(width);
-            let (pss, pdd) = rest.split_at_mut(width);
-            load(y, pa, pb);
-            for x in 0..width {
-                let va = pa[x] - shift;
-                let vb = pb[x] - shift;
-                pa[x] = va;
-                pb[x] = vb;
-                pss[x] = va * va + vb * vb;
-                let d = va - vb;
-                pdd[x] = d * d;
-            }
-        }
-
-        // Horizontal pass into the ring.
-        let slot = &mut work.ring[at(y, 0)..][..MAPS * ow];
-        for (dst, src) in slot
-            .chunks_exact_mut(ow)
-            .zip(work.products.chunks_exact(width))
-        {
-            taps11(dst, std::array::from_fn(|k| &src[k..]), &w);
-        }
-
-        // Map row first + o covers input rows first + o ..= first + o + 10. Rows are emitted
-        // in pairs (o - 1, o) once o is odd; a final unpaired row (odd count) alone. A pair
-        // computes each row exactly as a single row would, so bands may start anywhere.
-        let Some(o) = (y + 1).checked_sub(WIN + first) else {
-            continue;
-        };
-        let r = first + o;
-        let ring = &work.ring;
-        let (m0, m1) = work.moments.split_at_mut(MAPS * ow);
-        let top = if o % 2 == 1 {
-            for (m, (d0, d1)) in m0
-                .chunks_exact_mut(ow)
-                .zip(m1.chunks_exact_mut(ow))
-                .enumerate()
-            {
-                let rows = std::array::from_fn(|k| &ring[at(r - 1 + k, m)..][..ow]);
-                taps11_pair(d0, d1, rows, &w);
-            }
-            r - 1
-        } else if o + 1 == count {
-            for (m, dst) in m0.chunks_exact_mut(ow).enumerate() {
-                let rows = std::array::from_fn(|k| &ring[at(r + k, m)..][..ow]);
-                taps11(dst, rows, &w);
-            }
-            r
-        } else {
-            continue;
-        };
-
-        for (i, moments) in work.moments.chunks_exact(MAPS * ow).enumerate() {
-            if top + i > r {
-                break;
-            }
-            let [mx, my, mss, mdd]: [&[f32]; MAPS] =
-                std::array::from_fn(|m| &moments[m * ow..][..ow]);
-            let out = &mut work.out[..ow];
-            for x in 0..ow {
-                out[x] = ssim_pixel(mx[x], my[x], mss[x], mdd[x], shift);
-            }
-            sink(top + i, out);
-        }
-    }
-}
-
-/// SSIM of one window from its shifted Gaussian moments: means mx, my; mss = E[a^2 + b^2];
-/// mdd = E[(a - b)^2].
-///
-/// The contrast-structure term is evaluated through var(a - b) rather than cov(a, b), using
-/// 2 cov(a, b) = var(a) + var(b) - var(a - b):
-///   (2 cov + C2) / (var a + var b + C2) = (B2 - var(a - b)) / B2.
-/// var(a - b) comes from the small differences, so it is accurate even where a and b are
-/// large and flat; the large, cancellation-prone B2 then only scales a small correction,
-/// which is where a grader's scores near 1 live. With a == b, var(a - b) is exactly 0 and
-/// numerator and denominator are bitwise equal; the order of operations is deliberate.
-#[inline(always)]
-fn ssim_pixel(mx: f32, my: f32, mss: f32, mdd: f32, shift: f32) -> f32 {
-    let md = mx - my;
-    let var_d = mdd - md * md;
-    let b2 = (mss - (mx * mx + my * my)) + C2;
-    let a2 = b2 - var_d;
-    // Luminance uses the true means; (2*ux)*uy is an exact doubling of ux*uy.
-    let ux = mx + shift;
-    let uy = my + shift;
-    let a1 = 2.0 * ux * uy + C1;
-    let b1 = (ux * ux + uy * uy) + C1;
-    ((a1 * a2) / (b1 * b2)).clamp(-1.0, 1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::filter::{half_kernel, SIGMA};
 
     /// A deterministic pseudo-random generator (xorshift), so tests need no extra crates.
     struct Rng(u64);

@@ -113,15 +113,7 @@ impl MetricVariant {
 
 /// The region grading averages over: drawn in either image, grown by the window radius.
 pub fn drawn_region(actual: &RgbaImage, expected: &RgbaImage) -> Vec<bool> {
-    let bg = expected.get_pixel(0, 0);
-    let background = [bg[0], bg[1], bg[2]];
-    super::region::drawn_either_grown(
-        actual,
-        expected,
-        background,
-        super::region::DRAWN_LEVELS,
-        RADIUS,
-    )
+    super::region::graded_region(actual, expected)
 }
 
 fn lowest(f: impl Fn(usize) -> f64) -> f64 {
@@ -325,7 +317,7 @@ mod tests {
 
     #[test]
     fn the_grown_region_is_the_square_dilation() {
-        // The sliding-count dilation against the definition, on scattered dots near edges.
+        // The graded region's dilation against the definition, on scattered dots near edges.
         let (w, h, r) = (37i64, 23i64, 5i64);
         let dots = [(0, 0), (36, 22), (10, 3), (20, 20), (30, 11), (5, 17)];
         let img = |skip: usize| {
@@ -343,8 +335,13 @@ mod tests {
             })
         };
         let (a, b) = (img(0), img(1));
-        use crate::compare::diagnose::Mask;
-        let grown = Mask::drawn(&a, [0, 0, 0]).union_grown(&Mask::drawn(&b, [0, 0, 0]), r as u32);
+        let grown = crate::region::drawn_either_grown(
+            &a,
+            &b,
+            [0, 0, 0],
+            crate::region::DRAWN_LEVELS,
+            r as usize,
+        );
         for y in 0..h {
             for x in 0..w {
                 let want = dots

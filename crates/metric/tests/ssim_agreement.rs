@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use harness::metric::ssim::{ssim_rgb, ColourSsim};
+use kata_metric::ssim::{ssim_rgb, ColourSsim};
 use serde::Deserialize;
 
 /// Largest allowed |ours - skimage| per channel. Our arithmetic is f32, skimage's float64.

@@ -63,7 +63,11 @@ pub const TOP_LEVEL: &[(&str, Takes, &str)] = &[
         "keeps target/ and the kata state out of git",
     ),
     ("harness", BOTH, "the grader students run"),
-    ("crates", BOTH, "the grader's library crates (the image metric)"),
+    (
+        "crates",
+        BOTH,
+        "the grader's library crates (the image metric)",
+    ),
     ("headless", BOTH, "the framework every exercise links"),
     ("shaders", BOTH, "the framework's WGSL"),
     ("exercises", BOTH, "the stubs"),
