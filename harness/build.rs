@@ -1,7 +1,8 @@
-//! Compiles the course into the harness: every `*.toml` of `harness/course/` but `course.toml`
-//! becomes an entry of `EXERCISE_FILES` (see `src/course.rs`), in course order, so that adding
-//! an exercise needs its course file and no Rust. Compiled in rather than read at run time so
-//! that a submission cannot change what it is graded on.
+//! Compiles a copy of the course into the harness: every `*.toml` of `harness/course/` but
+//! `course.toml` becomes an entry of `EXERCISE_FILES` (see `src/course.rs`), in course order.
+//! The harness reads the graded workspace's `harness/course/` at run time (so that adding an
+//! exercise needs its course file and no rebuild); this copy is the fallback where a workspace
+//! has no such folder.
 
 use std::path::Path;
 

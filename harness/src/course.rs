@@ -9,12 +9,80 @@ pub fn initial_file(scene: &str) -> String {
 }
 use serde::{Deserialize, Serialize};
 
-/// The course files, compiled in so that a submission cannot change what it is graded on:
-/// `course.toml` (the format version) and every other `*.toml` of `harness/course/`, one
-/// exercise each, in course order (by the number in the file name: ex2 before ex10). The
-/// build script (`harness/build.rs`) finds them, so a new exercise needs only its file.
+/// The course files as this harness was compiled, the fallback where the graded workspace has
+/// no `harness/course/` folder ([`Course::load`]): `course.toml` (the format version) and every
+/// other `*.toml` there, one exercise each (`EXERCISE_FILES`, found by `harness/build.rs`).
 const COURSE_TOML: &str = include_str!("../course/course.toml");
 include!(concat!(env!("OUT_DIR"), "/course_files.rs"));
+
+/// The course folder inside a workspace.
+pub const COURSE_DIR: &str = "harness/course";
+
+/// The course's files as read: `course.toml`'s text and every exercise file's (name, text), in
+/// course order, with where they came from.
+pub struct CourseFiles {
+    /// `course.toml`.
+    pub head: String,
+    /// Every other `*.toml`, one exercise each, in course order.
+    pub exercises: Vec<(String, String)>,
+    /// The folder they were read from; `None` for the compiled-in copy.
+    pub folder: Option<std::path::PathBuf>,
+}
+
+impl CourseFiles {
+    /// The course of the workspace at `root`: its `harness/course/` folder when it has one
+    /// (so that an instructor's new or edited exercise needs no rebuild of the harness), else
+    /// the copy compiled into this harness.
+    pub fn of_workspace(root: &std::path::Path) -> anyhow::Result<CourseFiles> {
+        let folder = root.join(COURSE_DIR);
+        if !folder.join("course.toml").is_file() {
+            return Ok(CourseFiles::compiled_in());
+        }
+        let read = |path: &std::path::Path| {
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+        };
+        let head = read(&folder.join("course.toml"))?;
+        let mut exercises = Vec::new();
+        for entry in
+            std::fs::read_dir(&folder).with_context(|| format!("reading {}", folder.display()))?
+        {
+            let entry = entry?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.ends_with(".toml") && name != "course.toml" {
+                exercises.push((name, read(&entry.path())?));
+            }
+        }
+        exercises.sort_by(|(a, _), (b, _)| course_order(a, b));
+        Ok(CourseFiles {
+            head,
+            exercises,
+            folder: Some(folder),
+        })
+    }
+
+    /// The course compiled into this harness.
+    pub fn compiled_in() -> CourseFiles {
+        let mut exercises: Vec<(String, String)> = EXERCISE_FILES
+            .iter()
+            .map(|(name, body)| (name.to_string(), body.to_string()))
+            .collect();
+        exercises.sort_by(|(a, _), (b, _)| course_order(a, b));
+        CourseFiles {
+            head: COURSE_TOML.to_string(),
+            exercises,
+            folder: None,
+        }
+    }
+}
+
+/// Course order of two exercise files: by the number in the name (ex2 before ex10), then by name.
+fn course_order(a: &str, b: &str) -> std::cmp::Ordering {
+    let number = |name: &str| -> u64 {
+        let digits: String = name.chars().filter(char::is_ascii_digit).collect();
+        digits.parse().unwrap_or(u64::MAX)
+    };
+    number(a).cmp(&number(b)).then(a.cmp(b))
+}
 
 /// Every exercise, in course order.
 #[derive(Debug, Clone, Deserialize)]
@@ -57,6 +125,12 @@ pub struct ExerciseSpec {
     pub diagnoses: Vec<DiagnosisFamily>,
     /// Hints, from the gentlest to the most explicit.
     pub hints: Vec<String>,
+    /// Hints in this exercise's own words (its constants, entry points, fields), by diagnosis:
+    /// each replaces the generic hint of a failed scene with that diagnosis. The shared image
+    /// comparators name no exercise's code; an exercise names its own here
+    /// (`compare/hints.rs`, whose `HINTABLE` lists the diagnoses a hint may be given for).
+    #[serde(default)]
+    pub diagnosis_hints: std::collections::BTreeMap<String, String>,
     /// The graded situations.
     #[serde(rename = "scene")]
     pub scenes: Vec<SceneSpec>,
@@ -403,19 +477,32 @@ impl SceneSpec {
     }
 }
 
-/// The text of `harness/course/EX.toml` compiled into this harness, for its hash in the
+/// The text of `harness/course/EX.toml` as [`Course::load`] reads it, for its hash in the
 /// reference manifest ([`crate::integrity`]).
-pub fn exercise_file(exercise: &str) -> Option<&'static str> {
+pub fn exercise_file(exercise: &str) -> Option<String> {
     let name = format!("{exercise}.toml");
-    EXERCISE_FILES
-        .iter()
+    let files = CourseFiles::of_workspace(&crate::workspace::Workspace::locate().root).ok()?;
+    files
+        .exercises
+        .into_iter()
         .find(|(file, _)| *file == name)
-        .map(|(_, body)| *body)
+        .map(|(_, body)| body)
 }
 
 impl Course {
-    /// The course compiled into this harness, checked for consistency.
+    /// The course of the workspace being graded ([`crate::workspace::Workspace::locate`]),
+    /// read from its `harness/course/` at run time (the compiled-in copy where that folder is
+    /// absent), checked for consistency. Why at run time, and why a submission still cannot
+    /// change it: ARCHITECTURE.md, "The course as data".
     pub fn load() -> anyhow::Result<Course> {
+        Course::from_files(&CourseFiles::of_workspace(
+            &crate::workspace::Workspace::locate().root,
+        )?)
+    }
+
+    /// The course these files hold, checked for consistency. Errors name the file (and, for a
+    /// parse error, the line).
+    pub fn from_files(files: &CourseFiles) -> anyhow::Result<Course> {
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Head {
@@ -426,10 +513,10 @@ impl Course {
         struct ExerciseFile {
             exercise: Vec<ExerciseSpec>,
         }
-        let head: Head = toml::from_str(COURSE_TOML).context("harness/course/course.toml")?;
+        let head: Head = toml::from_str(&files.head).context("harness/course/course.toml")?;
         let mut exercises = Vec::new();
         // Each file is parsed on its own, so that an error names its file and line.
-        for (name, body) in EXERCISE_FILES {
+        for (name, body) in &files.exercises {
             let file: ExerciseFile =
                 toml::from_str(body).with_context(|| format!("harness/course/{name}"))?;
             let [exercise] = <[ExerciseSpec; 1]>::try_from(file.exercise).map_err(|found| {
@@ -460,6 +547,19 @@ impl Course {
         for ex in &self.exercises {
             if ex.scenes.is_empty() {
                 bail!("course.toml: {} has no scene", ex.id);
+            }
+            let hintable = crate::compare::hints::HINTABLE;
+            if let Some(code) = ex
+                .diagnosis_hints
+                .keys()
+                .find(|code| !hintable.contains(&code.as_str()))
+            {
+                bail!(
+                    "harness/course/{}.toml: diagnosis_hints: `{code}` is not a diagnosis the \
+                     shared image comparators make, so its hint would never show; they are {}",
+                    ex.id,
+                    hintable.join(", ")
+                );
             }
             for &(w, h) in &ex.hidden.sizes {
                 if w == 0 || h == 0 || w % 64 != 0 {

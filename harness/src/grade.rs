@@ -275,6 +275,8 @@ pub fn check_keeping(
             )?;
             // Nothing drawn: the source tells a culled triangle from one at w = 0.
             crate::compare::clues::refine(&mut scene_checks, &files);
+            // Hints in the exercise's own words (its course file) for what the source told.
+            crate::compare::hints::apply(&mut scene_checks, &exercise.diagnosis_hints);
             // A wgpu error that an interface mismatch reported above predicts is not explained
             // again in every scene.
             let interface = checks
@@ -912,6 +914,8 @@ pub fn grade_scenes(
             ));
         }
     }
+    // Hints in the exercise's own words (its course file), before equal causes are merged.
+    crate::compare::hints::apply(&mut checks, &exercise.diagnosis_hints);
     Ok(said_once(checks))
 }
 

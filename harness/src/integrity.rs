@@ -1,5 +1,5 @@
-//! What grading trusts besides the references: the scene files the harness was compiled with
-//! (recorded in `reference/manifest.json` at bless time) and the test fixtures (recorded in
+//! What grading trusts besides the references: the course's scene files (their fingerprints,
+//! recorded in `reference/manifest.json` at bless time) and the test fixtures (recorded in
 //! `tests/fixtures/manifest.json`). A change to either after it was recorded is refused with
 //! what to do, so an edit cannot quietly move the goalposts.
 
@@ -13,14 +13,14 @@ pub const FIXTURE_MANIFEST: &str = "manifest.json";
 /// Set to record the fixtures' manifest (instructors, after reviewing a change).
 pub const BLESS_FIXTURES_ENV: &str = "KATA_BLESS_FIXTURES";
 
-/// SHA-256 of the scene file an exercise was compiled from (`harness/course/EX.toml`), with its
+/// SHA-256 of the scene file an exercise is read from (`harness/course/EX.toml`), with its
 /// path as the manifest keys it; `None` for an exercise with no file of its own.
 pub fn scene_file_hash(exercise: &str) -> Option<(String, String)> {
     crate::course::exercise_file(exercise)
         .map(|body| (scene_file_path(exercise), sha256_hex(body.as_bytes())))
 }
 
-/// The reference fingerprint of an exercise of the compiled-in course; `None` for an
+/// The reference fingerprint of an exercise of the course as loaded; `None` for an
 /// exercise the course does not have.
 pub fn fingerprint(exercise: &str) -> Option<String> {
     let course = crate::course::Course::load().ok()?;

@@ -114,3 +114,42 @@ fn a_changed_reference_is_shown_and_written_only_with_yes() {
         "the solution's render is the committed reference again"
     );
 }
+
+#[test]
+fn bless_shows_each_scenes_margin_and_warns_of_a_pass_mark_too_close() {
+    // Exercise 2 with its pass mark lowered to 0.6: nothing drawn scores about 0.57 there.
+    let workspace = crate::new_exercise::scratch_course("bless-margin");
+    let course = workspace.join("harness/course/ex2.toml");
+    let text = std::fs::read_to_string(&course).unwrap();
+    assert!(text.contains("min_ssim = 0.95"));
+    std::fs::write(&course, text.replace("min_ssim = 0.95", "min_ssim = 0.6")).unwrap();
+    let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
+
+    // A pass mark decides no reference: nothing to write, and the margin is shown.
+    let run = harness_with_env(&["bless", "ex2", "-q"], &env);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    let out = run.stdout();
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("margin of ex2/triangle (pass mark 0.60): blank 0.5"))
+        .unwrap_or_else(|| panic!("no margin line: {out}"));
+    for wrong in ["mean colour 0.", "mirrored 0.", "shifted 4 px 0."] {
+        assert!(line.contains(wrong), "{line}");
+    }
+    assert!(
+        out.contains("warning: ex2/triangle: the blank image scores 0.5")
+            && out.contains("is within 0.05 of it"),
+        "{out}"
+    );
+
+    // The course's own pass mark: the same margin, no warning.
+    let run = harness_with_env(&["bless", "ex2", "-q"], &[]);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    let out = run.stdout();
+    assert!(
+        out.contains("margin of ex2/triangle (pass mark 0.95): blank 0.5"),
+        "{out}"
+    );
+    assert!(!out.contains("warning:"), "{out}");
+    let _ = std::fs::remove_dir_all(&workspace);
+}

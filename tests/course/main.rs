@@ -10,6 +10,7 @@ mod dev;
 mod diff;
 mod fixtures;
 mod hostile;
+mod new_exercise;
 mod page;
 mod plan;
 mod publish;

@@ -3,7 +3,8 @@
 //! SSIM and the pixels that differ from the committed one, and a diff report (new render beside
 //! the committed reference, with a heatmap) under `target/kata/diff/`. It writes only with
 //! `--yes`, or after a y/N confirmation when stdin is a terminal; otherwise it exits 1 saying to
-//! rerun with `--yes`. Nothing else ever writes `reference/`.
+//! rerun with `--yes`. Nothing else ever writes `reference/`. Each SSIM scene's margin against
+//! simple wrong images is shown too (`margin.rs`).
 
 use super::{harness_failure, NOT_PASSED, PASSED};
 use crate::cargo_build;
@@ -194,8 +195,18 @@ fn preview(
                     .map(|i| i.to_rgba8());
                 let same_file = old_bytes.as_deref().map(sha256_hex) == Some(entry.sha256.clone());
                 let same_entry = references.manifest().references.get(&relative) == Some(&entry);
-                let (what, diff) = describe(&image, old.as_ref(), same_file, same_entry);
+                let (what, mut diff) = describe(&image, old.as_ref(), same_file, same_entry);
                 println!("reference/{relative}  {what}");
+                // How far simple wrong images fall below the pass mark (commands/margin.rs).
+                if let (CompareMode::Ssim, Some(mark), true) =
+                    (scene.compare, scene.min_ssim, name == scene.name)
+                {
+                    diff.extend(super::margin::preview(
+                        &format!("{id}/{name}"),
+                        &image,
+                        mark,
+                    ));
+                }
                 scenes.push(scene_diff(&name, &what, image.clone(), old, diff));
                 pending.push(Pending {
                     exercise: id.clone(),

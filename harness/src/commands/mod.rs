@@ -10,6 +10,7 @@ pub mod dev;
 pub mod diff;
 pub mod hint;
 pub mod list;
+pub mod margin;
 pub mod publish;
 pub mod serve;
 pub mod tradeoff;

@@ -35,7 +35,7 @@ pub fn find(files: &[SourceFile]) -> Option<Clue> {
                      by w, so every vertex is at infinity and nothing is drawn.",
                     f.display
                 ),
-                "Write the position with w = 1.0: vec4f(in.position, 1.0).".to_string(),
+                "Write the clip position with w = 1.0.".to_string(),
             ));
         }
     }

@@ -83,7 +83,7 @@ pub fn diagnose(
             "upside_down",
             "Turned upside down, your image matches the reference: y is flipped.".into(),
             "Clip space has y pointing up (+1 is the top of the target): check the sign of y in \
-             VERTICES and in what vs_main writes to the position.",
+             the vertex data and in what the vertex shader writes to the position.",
         ));
     }
     let mirrored = remap(actual, size, background, |x, y| (w - 1 - x, y));
@@ -91,8 +91,8 @@ pub fn diagnose(
         return Some((
             "mirrored",
             "Mirrored left to right, your image matches the reference: x is flipped.".into(),
-            "Clip space has x pointing right: check the sign of x in VERTICES and in what vs_main \
-             writes to the position.",
+            "Clip space has x pointing right: check the sign of x in the vertex data and in what \
+             the vertex shader writes to the position.",
         ));
     }
     let turned = remap(actual, size, background, |x, y| (w - 1 - x, h - 1 - y));
@@ -101,7 +101,7 @@ pub fn diagnose(
             "rotated",
             "Turned by 180 degrees, your image matches the reference: both x and y are negated."
                 .into(),
-            "Check the signs of both coordinates of the position vs_main writes.",
+            "Check the signs of both coordinates of the position the vertex shader writes.",
         ));
     }
     if w == h {
@@ -116,8 +116,8 @@ pub fn diagnose(
                         "Your image is the reference turned a quarter {way}: x and y are swapped \
                          (with one sign changed)."
                     ),
-                    "vs_main should write vec4f(in.position, 1.0): check that x and y are not \
-                     exchanged in the position or in VERTICES.",
+                    "Check that x and y are not exchanged in the position the vertex shader \
+                     writes or in the vertex data.",
                 ));
             }
         }
@@ -142,8 +142,8 @@ pub fn diagnose(
                     "Your shape is the reference's moved {}: the right size in the wrong place.",
                     describe_shift(dx, dy, size)
                 ),
-                "Something adds to the position: check the vertex positions in VERTICES and that \
-                 vs_main adds no offset (vec4f(in.position, 1.0)).",
+                "Something adds to the position: check the vertex positions and that the vertex \
+                 shader adds no offset to them.",
             ));
         }
     }
@@ -168,8 +168,8 @@ pub fn diagnose(
             return Some((
                 "scaled",
                 format!("Your shape is the reference's scaled {factor}: the right shape at the wrong size."),
-                "Something scales the position: check the vertex positions in VERTICES (the course's \
-                 triangle spans -0.5..0.5) and that vs_main does not multiply it, or divide by w.",
+                "Something scales the position: check the vertex positions and that the vertex \
+                 shader does not multiply them, or divide by w.",
             ));
         }
     }

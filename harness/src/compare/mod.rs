@@ -5,6 +5,7 @@ pub mod colour;
 pub mod diagnose;
 pub mod facts;
 pub mod geometry;
+pub mod hints;
 pub mod picture;
 pub mod points;
 pub mod post;

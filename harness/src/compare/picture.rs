@@ -185,8 +185,8 @@ fn explain(
                 .hint(
                     "Check the winding order and cull mode (with front_face Ccw and cull_mode \
                      Back, clockwise triangles are dropped), the vertex layout (stride, offsets, \
-                     formats), the draw call (draw(0..3, 0..1)), and that vs_main sets \
-                     clip_position with w = 1.0.",
+                     formats), the draw call's vertex count, and that the vertex shader writes \
+                     the clip position with w = 1.0.",
                 );
         }
         return check
@@ -216,8 +216,8 @@ fn explain(
                 ))
                 .diagnose("channels_swapped")
                 .hint(
-                    "Check the order of the colour components in VERTICES and in what fs_main \
-                     returns (in.color, not in.color.bgr), and the vertex attribute offsets.",
+                    "Check the order of the colour components in the vertex data and in what \
+                     the fragment shader returns, and the vertex attribute offsets.",
                 );
         }
     }
@@ -234,9 +234,9 @@ fn explain(
                 .diagnose("ignores_time")
                 .hint(
                     "Write frame.time into the uniform buffer every frame (queue.write_buffer), \
-                     bind the group with set_bind_group(0, ...), and use `time` in vs_main. \
-                     Where the course writes start_time.elapsed().as_secs_f32(), use frame.time: \
-                     the grader chooses each scene's time, and your own clock never matches it.",
+                     bind its group, and use the time in the vertex shader. Where the course \
+                     writes start_time.elapsed().as_secs_f32(), use frame.time: the grader \
+                     chooses each scene's time, and your own clock never matches it.",
                 );
         }
     }
@@ -277,7 +277,8 @@ fn explain(
             (
                 "mirrored",
                 "The shape is the reference's mirrored left to right.",
-                "Check the signs of the x coordinates in VERTICES and in vs_main.",
+                "Check the signs of the x coordinates in the vertex data and in the vertex \
+                 shader.",
             )
         };
         return check
@@ -300,8 +301,8 @@ fn explain(
             ))
             .diagnose("wrong_colours")
             .hint(
-                "Check the vertex colours, the colour attribute's offset (12) and format \
-                 (Float32x3), and that fs_main returns vec4f(in.color, 1.0).",
+                "Check the vertex colours, the colour attribute's offset and format, and that \
+                 the fragment shader returns the interpolated colour unchanged.",
             );
     }
     check

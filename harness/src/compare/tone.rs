@@ -104,8 +104,8 @@ pub fn diagnose(
             "Your colours are the reference's with the sRGB curve applied a second time (too light \
              and washed out)."
                 .into(),
-            "The target is an sRGB format: the GPU encodes what fs_main returns. Return linear \
-             colours and remove your own pow(c, 1.0 / 2.2).",
+            "The target is an sRGB format: the GPU encodes what the fragment shader returns. \
+             Return linear colours and remove your own pow(c, 1.0 / 2.2).",
         ));
     }
     if best == 1 && passes(&decoded) {
@@ -115,7 +115,7 @@ pub fn diagnose(
              and saturated)."
                 .into(),
             "The target is an sRGB format and encodes for you: remove the pow(c, 2.2) (or the \
-             linear-to-sRGB conversion) from fs_main.",
+             linear-to-sRGB conversion) from the fragment shader.",
         ));
     }
     if ratio < DARK_RATIO {
@@ -127,7 +127,7 @@ pub fn diagnose(
                 ratio * 100.0
             ),
             "Something multiplies the colour: check the vertex colours (1.0 is full intensity) \
-             and that fs_main returns vec4f(in.color, 1.0) unchanged.",
+             and that the fragment shader returns the colour unchanged.",
         ));
     }
     if ratio > 1.0 / DARK_RATIO {
@@ -139,7 +139,7 @@ pub fn diagnose(
                 ratio
             ),
             "Colours in WGSL run from 0.0 to 1.0, not 0 to 255: check the vertex colours and \
-             what fs_main adds or multiplies.",
+             what the fragment shader adds or multiplies.",
         ));
     }
     None

@@ -160,9 +160,9 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
                 "Your triangle does not turn (about {actual:.2} degrees per second; the course's \
                  turns {said} per second): it does not move with time."
             ),
-            "Write frame.time into the uniform buffer every frame and rotate by `time` in \
-             vs_main. Where the course writes start_time.elapsed().as_secs_f32(), use \
-             frame.time: the grader chooses each scene's time."
+            "Write frame.time into the uniform buffer every frame and rotate by the time in \
+             the vertex shader. Where the course writes start_time.elapsed().as_secs_f32(), \
+             use frame.time: the grader chooses each scene's time."
                 .to_string(),
         ));
     }
@@ -175,8 +175,8 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
                 "Your triangle {per_second}; the course's triangle turns 1 radian ({said}) per \
                  second: degrees where radians are wanted?"
             ),
-            "WGSL's sin and cos take radians, and frame.time is in seconds: rotate by `time` \
-             itself, not `radians(time)` (and do not convert the time to degrees on the Rust \
+            "WGSL's sin and cos take radians, and frame.time is in seconds: rotate by the time \
+             itself, not by radians() of it (and do not convert the time to degrees on the Rust \
              side)."
                 .to_string(),
         ));
@@ -208,8 +208,8 @@ pub fn diagnose(turning: &Turning) -> Option<(&'static str, String, String)> {
         format!(
             "Your triangle {per_second}, {how} (1 radian, {said}, per second counter-clockwise)."
         ),
-        "Rotate by exactly `time` radians: check for a factor on the angle in vs_main and that \
-         the Rust writes frame.time (seconds) itself into the uniform."
+        "Rotate by exactly the time in radians: check for a factor on the angle in the vertex \
+         shader and that the Rust writes frame.time (seconds) itself into the uniform."
             .to_string(),
     ))
 }
