@@ -1,15 +1,68 @@
 //! Fixture submissions, each failing on the check it targets with the diagnosis it must get, or
 //! passing when it is a correct-but-different solution. The harness builds each one from a
-//! folder outside the workspace.
+//! folder outside the workspace. One test iterates the course, so a new exercise's fixtures
+//! are run with no test of its own; the exercises are graded in parallel (one worker per core,
+//! taking exercises from a queue), as one test function per exercise used to be.
+//! `KATA_FIXTURES=ex2,ex3` runs those exercises' fixtures only.
 
 use crate::support::{check, fixtures, harness, listing, materialise};
+use std::sync::Mutex;
 
 /// A terminal screen: the most lines a report for one mistake may take.
 const MAX_REPORT_LINES: usize = 50;
 
-fn run_fixtures(exercise: &str) {
+#[test]
+fn every_exercises_fixtures_get_their_diagnosis() {
+    let only = std::env::var("KATA_FIXTURES").ok();
+    let exercises: Vec<String> = harness::course::Course::load()
+        .unwrap()
+        .exercises
+        .into_iter()
+        .map(|e| e.id)
+        .filter(|id| {
+            only.as_deref()
+                .is_none_or(|o| o.split(',').any(|x| x == id))
+        })
+        .collect();
+    assert!(
+        !exercises.is_empty(),
+        "no exercise matches KATA_FIXTURES={only:?}"
+    );
+    let workers = std::thread::available_parallelism()
+        .map_or(2, usize::from)
+        .min(exercises.len());
+    let queue = Mutex::new(exercises.into_iter());
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut failures = Vec::new();
+                    loop {
+                        let next = queue.lock().unwrap().next();
+                        let Some(exercise) = next else { break };
+                        failures.extend(fixture_failures(&exercise));
+                    }
+                    failures
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| vec!["a fixture worker panicked (see above)".into()])
+            })
+            .collect()
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// What is wrong with each of an exercise's fixtures, one text per fixture that failed.
+fn fixture_failures(exercise: &str) -> Vec<String> {
     let names = fixtures(exercise);
-    assert!(!names.is_empty(), "no fixtures for {exercise}");
+    if names.is_empty() {
+        return vec![format!("no fixtures for {exercise}")];
+    }
     let mut failures = Vec::new();
     for name in &names {
         let (dir, fixture) = materialise(exercise, name);
@@ -93,40 +146,5 @@ fn run_fixtures(exercise: &str) {
             ));
         }
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
-}
-
-#[test]
-fn ex1_fixtures() {
-    run_fixtures("ex1");
-}
-
-#[test]
-fn ex2_fixtures() {
-    run_fixtures("ex2");
-}
-
-#[test]
-fn ex3_fixtures() {
-    run_fixtures("ex3");
-}
-
-#[test]
-fn ex4_fixtures() {
-    run_fixtures("ex4");
-}
-
-#[test]
-fn ex5_fixtures() {
-    run_fixtures("ex5");
-}
-
-#[test]
-fn ex6_fixtures() {
-    run_fixtures("ex6");
-}
-
-#[test]
-fn ex7_fixtures() {
-    run_fixtures("ex7");
+    failures
 }
