@@ -183,8 +183,8 @@ fn too_few_vertices(source: &str, display: &str) -> Option<Clue> {
                      nothing is drawn.",
                     i + 1
                 ),
-                "Draw every vertex of VERTICES: draw(0..3, 0..1) for one triangle (the first \
-                 range is the vertices, the second the instances)."
+                "Draw every vertex of your vertex data: the first range of draw(first..end, \
+                 0..1) is the vertices (three for each triangle), the second the instances."
                     .to_string(),
             )
         })
