@@ -9,7 +9,6 @@ pub mod commands;
 pub mod compare;
 pub mod contain;
 pub mod course;
-pub mod diagnostic;
 pub mod diff;
 pub mod gpu_errors;
 pub mod grade;
@@ -33,8 +32,12 @@ pub mod shader_report;
 pub mod simulation;
 pub mod submission;
 pub mod summary;
-pub mod wgsl;
 pub mod workspace;
+
+// Crates of their own (crates/), re-exported under their old module names so that
+// `crate::wgsl::...` and `harness::diagnostic::...` paths keep working.
+pub use kata_diagnostic as diagnostic;
+pub use kata_wgsl as wgsl;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the
 /// reference manifest.

@@ -159,7 +159,7 @@ fn the_student_edition_holds_no_solution_code_and_grades_a_stub() {
     let only = solution_only_runs();
     assert!(only.len() > 50, "too little solution code: {}", only.len());
     assert!(!files_with_solution_code(&root().join("solutions/ex2"), &only).is_empty());
-    assert!(!files_with_solution_code(&root().join("harness/src/wgsl/tests"), &only).is_empty());
+    assert!(!files_with_solution_code(&root().join("crates/wgsl/src/tests"), &only).is_empty());
     let hits = files_with_solution_code(&edition, &only);
     assert!(
         hits.is_empty(),

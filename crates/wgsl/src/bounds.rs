@@ -10,7 +10,7 @@
 use naga::{BinaryOperator, Expression, Module, ShaderStage};
 
 use super::source::line_col;
-use crate::diagnostic::Diagnostic;
+use kata_diagnostic::Diagnostic;
 
 /// A diagnostic when the compute entry point `entry` never compares anything with an
 /// `arrayLength(...)`; `None` when it does (or when there is no such entry point: the
@@ -58,7 +58,7 @@ pub fn missing_length_guard(
         "begin {entry} with `let i = id.x; if i >= arrayLength(&particles) {{ return; }}`, as \
          the course does"
     ));
-    d.location = Some(crate::diagnostic::Location {
+    d.location = Some(kata_diagnostic::Location {
         file: display_path.to_string(),
         line: at.map(|(l, _)| l),
         column: at.map(|(_, c)| c),

@@ -9,7 +9,7 @@ use super::names::is_near;
 use super::render::{to_diagnostic, Finding};
 use super::source::{all_fns, attributes_before, tokens};
 use super::validate_errors::stage_word;
-use crate::diagnostic::Diagnostic;
+use kata_diagnostic::Diagnostic;
 
 /// What an exercise requires of a shader: an entry point by name and stage.
 #[derive(Debug, Clone, PartialEq, Eq)]

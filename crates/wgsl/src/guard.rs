@@ -12,7 +12,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::source::Token;
 use super::Outcome;
-use crate::diagnostic::Diagnostic;
+use kata_diagnostic::Diagnostic;
 
 const STACK_BYTES: usize = 256 << 20;
 /// Deeper bracket nesting than any shader needs, far below what overflows the stack above.

@@ -28,7 +28,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 
-use crate::diagnostic::Diagnostic;
+use kata_diagnostic::Diagnostic;
 use render::{to_diagnostic, Finding};
 
 pub use bounds::missing_length_guard;
@@ -52,7 +52,7 @@ impl WgslCheck {
     pub fn is_ok(&self) -> bool {
         self.diagnostics
             .iter()
-            .all(|d| d.severity != crate::diagnostic::Severity::Error)
+            .all(|d| d.severity != kata_diagnostic::Severity::Error)
     }
 }
 

@@ -10,7 +10,7 @@ use codespan_reporting::files::SimpleFile;
 use codespan_reporting::term::{self, termcolor::NoColor};
 
 use super::source::{floor_char_boundary, line_col};
-use crate::diagnostic::{Diagnostic, Severity};
+use kata_diagnostic::{Diagnostic, Severity};
 
 /// One problem in course language, before it is placed in a file.
 #[derive(Debug, Clone, Default)]

@@ -4,7 +4,7 @@ use naga::ShaderStage::{Compute, Fragment, Vertex};
 
 use super::super::{check_entry_points, EntryPointSpec};
 use super::{check, PATH};
-use crate::diagnostic::Diagnostic;
+use kata_diagnostic::Diagnostic;
 
 fn required() -> Vec<EntryPointSpec> {
     vec![

@@ -9,7 +9,7 @@ mod validate;
 
 use super::guard::guarded;
 use super::{check_wgsl, device_capabilities, WgslCheck};
-use crate::diagnostic::{Diagnostic, Severity};
+use kata_diagnostic::{Diagnostic, Severity};
 
 pub(super) const PATH: &str = "exercises/ex2/shader.wgsl";
 

@@ -63,6 +63,11 @@ pub const TOP_LEVEL: &[(&str, Takes, &str)] = &[
         "keeps target/ and the kata state out of git",
     ),
     ("harness", BOTH, "the grader students run"),
+    (
+        "crates",
+        BOTH,
+        "the grader's crates by concern (the harness links them)",
+    ),
     ("headless", BOTH, "the framework every exercise links"),
     ("shaders", BOTH, "the framework's WGSL"),
     ("exercises", BOTH, "the stubs"),
@@ -113,11 +118,11 @@ pub const EXCLUDED: &[(&str, Takes, &str)] = &[
     ("headless/tests", GRADESCOPE, "the framework's own tests"),
 ];
 
-/// The crate whose unit tests the student edition turns off (`[lib] test = false`, see
-/// [`rewrite`]): its test-only modules (`#[cfg(test)] mod NAME;`) and insta `snapshots/` are
-/// left out of that edition, as they embed solution code (the WGSL tests hold the solutions'
-/// shaders) and nothing there compiles them.
-pub const TESTS_OFF: &str = "harness/src";
+/// The grader's sources whose unit tests the editions turn off (`[lib] test = false`, see
+/// [`rewrite`]): the harness and its crates. Their test-only modules (`#[cfg(test)] mod
+/// NAME;`) and insta `snapshots/` are left out of the student edition, as they embed solution
+/// code (the WGSL tests hold the solutions' shaders) and nothing there compiles them.
+pub const TESTS_OFF: &[&str] = &["harness/src", "crates"];
 
 /// The files and folders of `#[cfg(test)] mod NAME;` modules and `snapshots/` folders under
 /// [`TESTS_OFF`], as `/`-separated workspace paths.
@@ -162,7 +167,9 @@ pub fn test_only_paths(workspace_root: &Path) -> Vec<String> {
         }
     }
     let mut out = Vec::new();
-    visit(workspace_root, TESTS_OFF, &mut out);
+    for folder in TESTS_OFF {
+        visit(workspace_root, folder, &mut out);
+    }
     out
 }
 
@@ -315,6 +322,22 @@ pub fn rewrite(
                 b
             })
         }
+        (crate_manifest, _)
+            if crate_manifest.starts_with("crates/")
+                && crate_manifest.ends_with("/Cargo.toml")
+                && crate_manifest.matches('/').count() == 2 =>
+        {
+            // As for the harness: a crate's unit tests are the instructor's.
+            Some(
+                edit(
+                    &text(),
+                    relative,
+                    "doctest = false\n",
+                    "doctest = false\n# The grader's unit tests are the instructor's (see harness/Cargo.toml).\ntest = false\n",
+                )?
+                .into_bytes(),
+            )
+        }
         ("README.md", Edition::Student) => Some(student_readme(&text())?.into_bytes()),
         _ => None,
     })
@@ -399,7 +422,8 @@ mod tests {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let paths = test_only_paths(&root);
         for expected in [
-            "harness/src/wgsl/tests",
+            "crates/wgsl/src/tests",
+            "crates/wgsl/src/tests/snapshots",
             "harness/src/interface/tests.rs",
             "harness/src/gpu_errors/cases.rs",
             "harness/src/render/test_reports.rs",
@@ -408,17 +432,17 @@ mod tests {
             assert!(paths.iter().any(|p| p == expected), "{expected}: {paths:?}");
         }
         assert!(excluded(
-            "harness/src/wgsl/tests/mod.rs",
+            "crates/wgsl/src/tests/mod.rs",
             Edition::Student,
             &paths
         ));
         assert!(!excluded(
-            "harness/src/wgsl/tests/mod.rs",
+            "crates/wgsl/src/tests/mod.rs",
             Edition::Gradescope,
             &paths
         ));
         assert!(!excluded(
-            "harness/src/wgsl/mod.rs",
+            "crates/wgsl/src/lib.rs",
             Edition::Student,
             &paths
         ));
