@@ -20,7 +20,6 @@ pub mod kata_state;
 pub mod markers;
 pub mod metric;
 pub mod page;
-pub mod particles;
 pub mod plan;
 pub mod progress;
 pub mod reference;
@@ -37,6 +36,7 @@ pub mod workspace;
 // Crates of their own (crates/), re-exported under their old module names so that
 // `crate::wgsl::...` and `harness::diagnostic::...` paths keep working.
 pub use kata_diagnostic as diagnostic;
+pub use kata_particles as particles;
 pub use kata_wgsl as wgsl;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the

@@ -407,7 +407,7 @@ pub struct Comparison {
     /// The verdict.
     pub passed: bool,
     /// Which particles are out of tolerance (non-finite ones included), in index order: what
-    /// the student's page marks (`crate::page`).
+    /// the student's page marks (the harness's `page`).
     #[serde(skip)]
     pub out_of_tolerance_indices: Vec<usize>,
 }
