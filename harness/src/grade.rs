@@ -317,7 +317,7 @@ pub fn check_keeping(
         checks,
         timings,
     )
-    .in_workspace(workspace);
+    .in_workspace(&workspace.root, workspace.found_by);
     // Every report records the sandbox in force (sandbox.rs).
     report.sandbox = Some(crate::sandbox::in_force());
     Ok((report, kept))

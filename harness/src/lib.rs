@@ -4,7 +4,6 @@
 //! it and names the module for each step.
 
 pub mod cargo_build;
-pub mod check_id;
 pub mod commands;
 pub mod compare;
 pub mod contain;
@@ -23,20 +22,18 @@ pub mod page;
 pub mod plan;
 pub mod progress;
 pub mod reference;
-pub mod render;
-pub mod report;
 pub mod runner;
 pub mod sandbox;
 pub mod shader_report;
 pub mod simulation;
 pub mod submission;
-pub mod summary;
 pub mod workspace;
 
 // Crates of their own (crates/), re-exported under their old module names so that
-// `crate::wgsl::...` and `harness::diagnostic::...` paths keep working.
+// `crate::wgsl::...`, `crate::report::...` and `harness::diagnostic::...` paths keep working.
 pub use kata_diagnostic as diagnostic;
 pub use kata_particles as particles;
+pub use kata_report::{check_id, render, report, summary};
 pub use kata_wgsl as wgsl;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the

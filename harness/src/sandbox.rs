@@ -33,7 +33,6 @@
 use crate::contain::{Limits, CONTAIN_ARG};
 use crate::workspace::Workspace;
 use anyhow::Context;
-use serde::{Deserialize, Serialize};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -99,45 +98,8 @@ impl Rules {
     }
 }
 
-/// What a Landlock restriction achieved.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SandboxInfo {
-    /// `landlock`, or `none` when the kernel has no Landlock.
-    pub kind: String,
-    /// The Landlock ABI in force.
-    #[serde(default)]
-    pub abi: Option<u32>,
-    /// What is restricted: `files`, `network` (TCP), `signals` (and abstract unix sockets).
-    #[serde(default)]
-    pub restricts: Vec<String>,
-}
-
-impl SandboxInfo {
-    /// Files are restricted: the part that keeps solutions, references and other submissions
-    /// out of reach.
-    pub fn enforced(&self) -> bool {
-        self.restricts.iter().any(|r| r == "files")
-    }
-
-    /// One line for reports: `Landlock ABI 7 (files, network, signals)`.
-    pub fn line(&self) -> String {
-        match self.abi {
-            Some(abi) if self.enforced() => {
-                format!("Landlock ABI {abi} ({})", self.restricts.join(", "))
-            }
-            _ => "none (this kernel has no Landlock: the submission ran with the grader's rights)"
-                .to_string(),
-        }
-    }
-
-    fn none() -> SandboxInfo {
-        SandboxInfo {
-            kind: "none".into(),
-            abi: None,
-            restricts: Vec::new(),
-        }
-    }
-}
+/// What a Landlock restriction achieved: part of every report, so it lives with the report.
+pub use crate::report::SandboxInfo;
 
 /// Restricts the calling thread (and what it `exec`s) to `rules`. Paths that do not exist are
 /// left out (a machine without `/lib32`); an error is a ruleset the kernel refused.

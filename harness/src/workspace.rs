@@ -1,6 +1,5 @@
 //! Where things are: the course workspace and the folders the harness reads and writes.
 
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The course workspace being graded. The harness only writes under `target/kata/` (and
@@ -13,32 +12,8 @@ pub struct Workspace {
     pub found_by: FoundBy,
 }
 
-/// How the harness found its workspace ([`Workspace::locate`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FoundBy {
-    /// `KATA_WORKSPACE` named it.
-    Environment,
-    /// The current directory is in it (found upward, as cargo finds its workspace).
-    CurrentDirectory,
-    /// Neither: the folder this harness was compiled in. A `target/` restored from another
-    /// checkout (a CI cache, a copied folder) would then grade that checkout, so the report says
-    /// so.
-    CompiledIn,
-}
-
-impl FoundBy {
-    /// In words, for the text report.
-    pub fn words(self) -> &'static str {
-        match self {
-            FoundBy::Environment => "from KATA_WORKSPACE",
-            FoundBy::CurrentDirectory => "from the current directory",
-            FoundBy::CompiledIn => {
-                "where this harness was compiled (run it from inside the course, or set KATA_WORKSPACE)"
-            }
-        }
-    }
-}
+/// How the harness found its workspace: recorded in every report, so it lives with the report.
+pub use crate::report::FoundBy;
 
 /// Whether `dir` is a course workspace: a Cargo workspace with the course's files.
 fn is_course(dir: &Path) -> bool {

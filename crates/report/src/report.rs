@@ -1,8 +1,8 @@
 //! The grade report: the one model every output format (text, JSON) renders.
 
 use crate::check_id::CheckId;
-use crate::diagnostic::Diagnostic;
 use headless::protocol::AdapterReport;
+use kata_diagnostic::Diagnostic;
 use serde::{Deserialize, Serialize};
 
 /// Bumped when the JSON shape changes incompatibly; documented in ARCHITECTURE.md.
@@ -183,7 +183,7 @@ pub struct GradeReport {
     /// The sandbox the submission's build and run were confined by (`sandbox.rs`); absent in
     /// reports from before it, and in reports of nothing that ran.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sandbox: Option<crate::sandbox::SandboxInfo>,
+    pub sandbox: Option<SandboxInfo>,
     /// The course workspace graded against, and how the harness found it; `None` in reports
     /// made before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -196,7 +196,75 @@ pub struct WorkspaceReport {
     /// The workspace's root folder.
     pub root: String,
     /// `environment` (KATA_WORKSPACE), `current-directory`, or `compiled-in`.
-    pub found_by: crate::workspace::FoundBy,
+    pub found_by: FoundBy,
+}
+
+/// How the harness found its workspace (the harness's `Workspace::locate`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FoundBy {
+    /// `KATA_WORKSPACE` named it.
+    Environment,
+    /// The current directory is in it (found upward, as cargo finds its workspace).
+    CurrentDirectory,
+    /// Neither: the folder this harness was compiled in. A `target/` restored from another
+    /// checkout (a CI cache, a copied folder) would then grade that checkout, so the report says
+    /// so.
+    CompiledIn,
+}
+
+impl FoundBy {
+    /// In words, for the text report.
+    pub fn words(self) -> &'static str {
+        match self {
+            FoundBy::Environment => "from KATA_WORKSPACE",
+            FoundBy::CurrentDirectory => "from the current directory",
+            FoundBy::CompiledIn => {
+                "where this harness was compiled (run it from inside the course, or set KATA_WORKSPACE)"
+            }
+        }
+    }
+}
+
+/// What a Landlock restriction achieved.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SandboxInfo {
+    /// `landlock`, or `none` when the kernel has no Landlock.
+    pub kind: String,
+    /// The Landlock ABI in force.
+    #[serde(default)]
+    pub abi: Option<u32>,
+    /// What is restricted: `files`, `network` (TCP), `signals` (and abstract unix sockets).
+    #[serde(default)]
+    pub restricts: Vec<String>,
+}
+
+impl SandboxInfo {
+    /// Files are restricted: the part that keeps solutions, references and other submissions
+    /// out of reach.
+    pub fn enforced(&self) -> bool {
+        self.restricts.iter().any(|r| r == "files")
+    }
+
+    /// One line for reports: `Landlock ABI 7 (files, network, signals)`.
+    pub fn line(&self) -> String {
+        match self.abi {
+            Some(abi) if self.enforced() => {
+                format!("Landlock ABI {abi} ({})", self.restricts.join(", "))
+            }
+            _ => "none (this kernel has no Landlock: the submission ran with the grader's rights)"
+                .to_string(),
+        }
+    }
+
+    /// No restriction: the kernel has no Landlock.
+    pub fn none() -> SandboxInfo {
+        SandboxInfo {
+            kind: "none".into(),
+            abi: None,
+            restricts: Vec::new(),
+        }
+    }
 }
 
 impl GradeReport {
@@ -232,11 +300,11 @@ impl GradeReport {
         }
     }
 
-    /// Records the workspace graded against.
-    pub fn in_workspace(mut self, workspace: &crate::workspace::Workspace) -> Self {
+    /// Records the workspace graded against: its root folder and how it was found.
+    pub fn in_workspace(mut self, root: &std::path::Path, found_by: FoundBy) -> Self {
         self.workspace = Some(WorkspaceReport {
-            root: workspace.root.display().to_string(),
-            found_by: workspace.found_by,
+            root: root.display().to_string(),
+            found_by,
         });
         self
     }

@@ -126,7 +126,7 @@ pub fn first_line(text: &str, limit: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::diagnostic::Diagnostic;
+    use kata_diagnostic::Diagnostic;
 
     #[test]
     fn short_text_is_unchanged() {

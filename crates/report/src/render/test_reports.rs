@@ -1,9 +1,9 @@
 //! Hand-made reports for the format tests: each shape a format must handle, without running the
 //! grader (no Vulkan, no cargo), so the tests are fast and exact.
 
-use crate::diagnostic::Diagnostic;
 use crate::report::{Artifact, CheckResult, GradeReport, Timings};
 use headless::protocol::AdapterReport;
+use kata_diagnostic::Diagnostic;
 
 /// XML- and JSON-special text: markup, entities, both quotes and a CDATA end.
 pub const SPECIAL: &str = "<tag attr=\"v\"> & 'quoted' ]]>";

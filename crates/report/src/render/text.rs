@@ -47,7 +47,7 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
     // Where the course came from, when it was not the folder the student is in: a harness run
     // from elsewhere grades another checkout's exercises, and should say so.
     if let Some(ws) = &report.workspace {
-        if ws.found_by != crate::workspace::FoundBy::CurrentDirectory {
+        if ws.found_by != crate::report::FoundBy::CurrentDirectory {
             let _ = writeln!(
                 out,
                 "{}",
@@ -117,7 +117,7 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style, with_body: 
 }
 
 /// Everything under a check's heading, one line per line, without the indentation.
-pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
+pub fn check_body(check: &CheckResult, style: &Style) -> String {
     let mut body = String::new();
     let message = if check.verdict == Verdict::Skipped {
         style.dim(&check.message)
@@ -176,7 +176,7 @@ pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
 }
 
 /// A check's points as its heading shows them, " [3/10]"; nothing for a 0-point gate.
-pub(crate) fn points(check: &CheckResult) -> String {
+pub fn points(check: &CheckResult) -> String {
     if check.max_score > 0.0 {
         format!(
             " [{}/{}]",

@@ -426,8 +426,8 @@ mod tests {
             "crates/wgsl/src/tests/snapshots",
             "harness/src/interface/tests.rs",
             "harness/src/gpu_errors/cases.rs",
-            "harness/src/render/test_reports.rs",
-            "harness/src/render/snapshots",
+            "crates/report/src/render/test_reports.rs",
+            "crates/report/src/render/snapshots",
         ] {
             assert!(paths.iter().any(|p| p == expected), "{expected}: {paths:?}");
         }
