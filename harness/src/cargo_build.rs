@@ -172,9 +172,13 @@ fn content_key(
     hash.update(env!("CARGO_PKG_VERSION").as_bytes());
     hash.update(exercise_id.as_bytes());
     // The framework's sources, and the shared shaders it compiles in with include_str!.
-    let mut framework = vec![workspace.headless().join("Cargo.toml")];
+    let mut framework = vec![
+        workspace.headless().join("Cargo.toml"),
+        workspace.protocol().join("Cargo.toml"),
+    ];
     framework.extend(files_under(vec![
         workspace.headless().join("src"),
+        workspace.protocol().join("src"),
         workspace.root.join("shaders"),
     ])?);
     framework.sort();

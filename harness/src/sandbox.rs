@@ -10,9 +10,10 @@
 //! program's first instruction, for everything it starts, and cannot be lifted.
 //!
 //! - **Build** ([`build_rules`]): cargo and rustc may read and execute the system and the
-//!   toolchain (`RUSTUP_HOME`, `CARGO_HOME`), read the framework (`headless/`, `shaders/`, the
-//!   workspace `Cargo.toml` and `Cargo.lock`), and write only their own stage (sources and a
-//!   private target directory). Not readable: `solutions/`, `reference/`, `harness/`, `tests/`,
+//!   toolchain (`RUSTUP_HOME`, `CARGO_HOME`), read the framework (`headless/`,
+//!   `crates/protocol/`, `shaders/`, the workspace `Cargo.toml` and `Cargo.lock`), and write
+//!   only their own stage (sources and a private target directory). Not readable:
+//!   `solutions/`, `reference/`, `harness/`, the grader's other crates, `tests/`,
 //!   the workspace's `target/` (other builds, the executable cache, run folders), other stages.
 //!   A private target directory is what makes that possible: a Landlock rule on a folder grants
 //!   everything beneath it, and the shared `target/debug` holds every other build. The
@@ -326,15 +327,16 @@ fn cargo_home() -> Option<PathBuf> {
 }
 
 /// What cargo and rustc may touch while building the crate staged in `stage`: the system, the
-/// toolchain, the registry, the framework (`headless/`, `shaders/`, the workspace manifest and
-/// lock, and the configuration files cargo and rustup look for there), and, writable, the
-/// stage itself (its sources, lock and private target directory `target`, which may lie
-/// elsewhere).
+/// toolchain, the registry, the framework (`headless/`, `crates/protocol/`, `shaders/`, the
+/// workspace manifest and lock, and the configuration files cargo and rustup look for there),
+/// and, writable, the stage itself (its sources, lock and private target directory `target`,
+/// which may lie elsewhere).
 pub fn build_rules(workspace: &Workspace, stage: &Path, target: &Path) -> Rules {
     let root = &workspace.root;
     let mut read = system_read();
     read.extend([
         workspace.headless(),
+        workspace.protocol(),
         root.join("shaders"),
         root.join("Cargo.toml"),
         root.join("Cargo.lock"),
@@ -450,6 +452,7 @@ fn framework_key(workspace: &Workspace, manifest: &str) -> anyhow::Result<String
     ];
     files.extend(crate::cargo_build::files_under(vec![
         workspace.headless(),
+        workspace.protocol(),
         workspace.root.join("shaders"),
     ])?);
     files.sort();

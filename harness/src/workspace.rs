@@ -72,6 +72,12 @@ impl Workspace {
         self.root.join("headless")
     }
 
+    /// The runner protocol's crate, which the framework depends on: a staged build reads it
+    /// too, and its sources are part of the framework's key.
+    pub fn protocol(&self) -> PathBuf {
+        self.root.join("crates").join("protocol")
+    }
+
     /// Everything the harness writes while grading.
     pub fn kata(&self) -> PathBuf {
         self.root.join("target").join("kata")

@@ -3,39 +3,13 @@
 use std::fmt;
 use std::path::PathBuf;
 
-/// Which Vulkan adapter to grade on.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AdapterChoice {
-    /// Mesa's lavapipe (llvmpipe), the CPU Vulkan driver the references are made on.
-    Lavapipe,
-    /// The first adapter whose name contains this text, case-insensitively ("nvidia", "h100").
-    Named(String),
-}
+pub use crate::protocol::AdapterChoice;
 
-impl AdapterChoice {
-    /// Parses the `--adapter` / `KATA_ADAPTER` value: `lavapipe` (the default) or a name fragment.
-    pub fn parse(text: &str) -> AdapterChoice {
-        match text.trim() {
-            "" | "lavapipe" | "llvmpipe" => AdapterChoice::Lavapipe,
-            other => AdapterChoice::Named(other.to_string()),
-        }
-    }
-
-    fn accepts(&self, info: &wgpu::AdapterInfo) -> bool {
-        match self {
-            AdapterChoice::Lavapipe => info.name.to_lowercase().contains("llvmpipe"),
-            AdapterChoice::Named(part) => info.name.to_lowercase().contains(&part.to_lowercase()),
-        }
-    }
-}
-
-impl fmt::Display for AdapterChoice {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AdapterChoice::Lavapipe => write!(f, "lavapipe"),
-            AdapterChoice::Named(part) => write!(f, "an adapter named like '{part}'"),
-        }
+/// Whether the adapter `info` describes is the one `choice` names.
+fn accepts(choice: &AdapterChoice, info: &wgpu::AdapterInfo) -> bool {
+    match choice {
+        AdapterChoice::Lavapipe => info.name.to_lowercase().contains("llvmpipe"),
+        AdapterChoice::Named(part) => info.name.to_lowercase().contains(&part.to_lowercase()),
     }
 }
 
@@ -90,7 +64,7 @@ pub fn select_adapter(
     let available: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
     adapters
         .into_iter()
-        .find(|a| choice.accepts(&a.get_info()))
+        .find(|a| accepts(choice, &a.get_info()))
         .ok_or(GpuError::NotFound {
             wanted: choice.to_string(),
             available,

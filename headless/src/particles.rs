@@ -1,38 +1,9 @@
 //! Exercise 5's particles as both sides see them, and the framework's readback of a storage
 //! buffer.
 
-use bytemuck::{Pod, Zeroable};
-use serde::{Deserialize, Serialize};
-
-/// One particle, laid out as the course's WGSL `struct Particle { position: vec2<f32>,
-/// velocity: vec2<f32> }` (16 bytes, no padding).
-#[repr(C)]
-#[derive(Debug, Copy, Clone, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
-pub struct Particle {
-    /// Position in clip space; the walls are at -1 and 1.
-    pub position: [f32; 2],
-    /// Velocity in clip-space units per second.
-    pub velocity: [f32; 2],
-}
-
-/// The bonus effects' parameters, bound as a uniform at `@group(0) @binding(2)` for the scenes
-/// that list them (zero when a scene does not). Laid out as WGSL
-/// `struct Effects { gravity: f32, drag: f32, attractor: vec2<f32>, attractor_strength: f32 }`
-/// padded to 32 bytes.
-#[repr(C)]
-#[derive(Debug, Copy, Clone, Default, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
-pub struct Effects {
-    /// Downward acceleration (the course's challenge uses 9.8).
-    pub gravity: f32,
-    /// Fraction of velocity lost per second.
-    pub drag: f32,
-    /// Where the attractor stands (the mouse of the course's challenge).
-    pub attractor: [f32; 2],
-    /// Its pull, in units per second squared at distance 1.
-    pub attractor_strength: f32,
-    /// Padding to the uniform's 16-byte alignment.
-    pub _pad: [f32; 3],
-}
+/// Both live with the runner protocol (`kata-protocol`): the harness writes particles to the
+/// child and reads them back, and the bonus effects are part of a scene's request.
+pub use crate::protocol::{Effects, Particle};
 
 const COPY_STORAGE_WGSL: &str = include_str!("../../shaders/copy_storage.wgsl");
 

@@ -20,7 +20,7 @@
 //! empty, no pipeline for a pass not listed, one texture per pass. [`Tally`] counts what was
 //! created, and the tests hold it to that.
 
-use crate::protocol::{OutputFile, SceneRequest, TargetFormat};
+use crate::protocol::{OutputFile, SceneRequest, TargetFormat, ToWgpu};
 use crate::{Gpu, Target};
 use std::path::Path;
 

@@ -2,8 +2,8 @@
 
 use crate::particles::{Particle, StorageReader};
 use crate::protocol::{
-    AdapterReport, OutputFile, Request, Response, SceneOutcome, SceneRequest, SceneResponse,
-    PROTOCOL_VERSION, REQUEST_ENV, RESPONSE_FILE,
+    AdapterReport, FromWgpu, OutputFile, Request, Response, SceneOutcome, SceneRequest,
+    SceneResponse, PROTOCOL_VERSION, REQUEST_ENV, RESPONSE_FILE,
 };
 use crate::{Exercise, Gpu, Simulation, Target};
 use std::panic::{self, AssertUnwindSafe};

@@ -1,6 +1,6 @@
 //! The offscreen render target and its readback with wgpu's 256-byte row alignment.
 
-use crate::protocol::TargetFormat;
+use crate::protocol::{TargetFormat, ToWgpu};
 
 /// An offscreen texture standing in for the window surface of the course.
 pub struct Target {

@@ -7,7 +7,7 @@
 
 use super::effects::EffectName;
 use super::policy::{Comparison, Reference};
-use headless::Particle;
+use kata_protocol::Particle;
 use serde::Serialize;
 use std::fmt;
 

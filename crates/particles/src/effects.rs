@@ -25,7 +25,7 @@
 //! ```
 
 use super::arith::{Arith, Real};
-use headless::{Effects, Particle};
+use kata_protocol::{Effects, Particle};
 use std::fmt;
 
 /// A particle in f64, for the trade-off report (how far f32 drifts from f64).

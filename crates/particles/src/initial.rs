@@ -1,7 +1,7 @@
 //! Initial particle states: the course's random one from a seed, and the hard cases that
 //! probe the walls, subnormals, huge steps and sizes that are not multiples of 64.
 
-use headless::{Effects, Particle};
+use kata_protocol::{Effects, Particle};
 
 /// SplitMix64, as in `hidden.rs`: tiny, well mixed, and stable across platforms and Rust
 /// versions, so a seed names the same initial state forever.

@@ -5,7 +5,7 @@ use super::arith::Variant;
 use super::causes::{self, Cause};
 use super::effects::{EffectName, EffectSet, WallObserver};
 use super::stepper::Simulation;
-use headless::Particle;
+use kata_protocol::Particle;
 use serde::Serialize;
 
 /// Ulps (of `max(1, |value|)`) per step that a correct GPU may drift from every CPU variant,

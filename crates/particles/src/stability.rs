@@ -7,7 +7,7 @@ use super::effects::{EffectSet, Particle64};
 use super::initial::HardCase;
 use super::policy::{compare, Mode, Policy, Reference};
 use super::stepper::Simulation;
-use headless::{Effects, Particle};
+use kata_protocol::{Effects, Particle};
 use serde::Serialize;
 
 /// The effect parameters the stability survey and the bench use for the bonus effects.

@@ -12,7 +12,7 @@
 
 use super::arith::{Arith, FlushSubnormals, Fused, Unfused, Variant};
 use super::effects::{Effect, EffectName, EffectSet, Particle64, Parts, State, WallObserver};
-use headless::{Effects, Particle};
+use kata_protocol::{Effects, Particle};
 
 /// A scene's effects with their parameters: the reference simulation.
 #[derive(Debug, Clone, Copy)]

@@ -8,7 +8,7 @@ use super::initial::{seeded, HardCase};
 use super::policy::{check_run, compare, Comparison, Mode, Policy, Reference};
 use super::stability::{spread, SURVEY_DT, SURVEY_EFFECTS};
 use super::stepper::Simulation;
-use headless::{Effects, Particle};
+use kata_protocol::{Effects, Particle};
 
 /// Mistakes students make, written out independently of the effect types (so the tests do
 /// not grade the reference with itself).

@@ -6,8 +6,13 @@
 //! RGBA8, top row first) and rewrites `output_dir/response.json` ([`Response`]) after every
 //! scene, so a child killed half-way still leaves the scenes it finished. The child never scores
 //! anything: the harness reads the raw outputs, validates them and grades.
+//!
+//! There is no wgpu here, so the grader reads the protocol without linking it; the framework's
+//! conversions to wgpu's types are in `headless::protocol`, which re-exports this crate.
 
+use bytemuck::{Pod, Zeroable};
 use serde::{Deserialize, Serialize};
+use std::fmt;
 use std::path::PathBuf;
 
 /// Bumped whenever [`Request`] or [`Response`] changes shape.
@@ -27,16 +32,6 @@ pub enum TargetFormat {
     Rgba8Unorm,
     /// Shader outputs are linear and stored sRGB-encoded, like most window surfaces.
     Rgba8UnormSrgb,
-}
-
-impl TargetFormat {
-    /// The wgpu format.
-    pub fn to_wgpu(self) -> wgpu::TextureFormat {
-        match self {
-            TargetFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
-            TargetFormat::Rgba8UnormSrgb => wgpu::TextureFormat::Rgba8UnormSrgb,
-        }
-    }
 }
 
 /// The per-frame values a scene supplies to `Exercise::render`.
@@ -105,7 +100,7 @@ pub struct SimulationRequest {
     /// the last is normally `steps`).
     pub checkpoints: Vec<u32>,
     /// The bonus effects' parameters (zero when the scene lists none).
-    pub effects: crate::particles::Effects,
+    pub effects: Effects,
 }
 
 /// What the harness asks the child to do.
@@ -116,7 +111,7 @@ pub struct Request {
     /// The exercise id ("ex2").
     pub exercise: String,
     /// The adapter to render on.
-    pub adapter: crate::AdapterChoice,
+    pub adapter: AdapterChoice,
     /// Where `Gpu::wgsl` reads shader files from.
     pub shader_dir: PathBuf,
     /// Where outputs and the response go.
@@ -138,19 +133,6 @@ pub struct AdapterReport {
     pub backend: String,
     /// e.g. "Cpu" or "DiscreteGpu".
     pub device_type: String,
-}
-
-impl AdapterReport {
-    /// Describes a wgpu adapter.
-    pub fn from_info(info: &wgpu::AdapterInfo) -> AdapterReport {
-        AdapterReport {
-            name: info.name.clone(),
-            driver: info.driver.clone(),
-            driver_info: info.driver_info.clone(),
-            backend: format!("{:?}", info.backend),
-            device_type: format!("{:?}", info.device_type),
-        }
-    }
 }
 
 /// How one scene went in the child.
@@ -209,4 +191,63 @@ pub struct Response {
     pub gpu_error: Option<String>,
     /// The scenes that finished, in order.
     pub scenes: Vec<SceneResponse>,
+}
+
+/// Which Vulkan adapter to grade on.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdapterChoice {
+    /// Mesa's lavapipe (llvmpipe), the CPU Vulkan driver the references are made on.
+    Lavapipe,
+    /// The first adapter whose name contains this text, case-insensitively ("nvidia", "h100").
+    Named(String),
+}
+
+impl AdapterChoice {
+    /// Parses the `--adapter` / `KATA_ADAPTER` value: `lavapipe` (the default) or a name fragment.
+    pub fn parse(text: &str) -> AdapterChoice {
+        match text.trim() {
+            "" | "lavapipe" | "llvmpipe" => AdapterChoice::Lavapipe,
+            other => AdapterChoice::Named(other.to_string()),
+        }
+    }
+}
+
+impl fmt::Display for AdapterChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AdapterChoice::Lavapipe => write!(f, "lavapipe"),
+            AdapterChoice::Named(part) => write!(f, "an adapter named like '{part}'"),
+        }
+    }
+}
+
+/// One particle, laid out as the course's WGSL `struct Particle { position: vec2<f32>,
+/// velocity: vec2<f32> }` (16 bytes, no padding).
+#[repr(C)]
+#[derive(Debug, Copy, Clone, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
+pub struct Particle {
+    /// Position in clip space; the walls are at -1 and 1.
+    pub position: [f32; 2],
+    /// Velocity in clip-space units per second.
+    pub velocity: [f32; 2],
+}
+
+/// The bonus effects' parameters, bound as a uniform at `@group(0) @binding(2)` for the scenes
+/// that list them (zero when a scene does not). Laid out as WGSL
+/// `struct Effects { gravity: f32, drag: f32, attractor: vec2<f32>, attractor_strength: f32 }`
+/// padded to 32 bytes.
+#[repr(C)]
+#[derive(Debug, Copy, Clone, Default, PartialEq, Pod, Zeroable, Serialize, Deserialize)]
+pub struct Effects {
+    /// Downward acceleration (the course's challenge uses 9.8).
+    pub gravity: f32,
+    /// Fraction of velocity lost per second.
+    pub drag: f32,
+    /// Where the attractor stands (the mouse of the course's challenge).
+    pub attractor: [f32; 2],
+    /// Its pull, in units per second squared at distance 1.
+    pub attractor_strength: f32,
+    /// Padding to the uniform's 16-byte alignment.
+    pub _pad: [f32; 3],
 }

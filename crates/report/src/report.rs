@@ -1,8 +1,8 @@
 //! The grade report: the one model every output format (text, JSON) renders.
 
 use crate::check_id::CheckId;
-use headless::protocol::AdapterReport;
 use kata_diagnostic::Diagnostic;
+use kata_protocol::AdapterReport;
 use serde::{Deserialize, Serialize};
 
 /// Bumped when the JSON shape changes incompatibly; documented in ARCHITECTURE.md.

@@ -2,8 +2,8 @@
 //! grader (no Vulkan, no cargo), so the tests are fast and exact.
 
 use crate::report::{Artifact, CheckResult, GradeReport, Timings};
-use headless::protocol::AdapterReport;
 use kata_diagnostic::Diagnostic;
+use kata_protocol::AdapterReport;
 
 /// XML- and JSON-special text: markup, entities, both quotes and a CDATA end.
 pub const SPECIAL: &str = "<tag attr=\"v\"> & 'quoted' ]]>";
