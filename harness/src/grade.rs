@@ -286,7 +286,7 @@ pub fn check_keeping(
         checks,
         timings,
     )
-    .in_workspace(workspace);
+    .in_workspace(&workspace.root, workspace.found_by);
     // Every report records the sandbox in force (sandbox.rs).
     report.sandbox = Some(crate::sandbox::in_force());
     Ok((report, kept))
@@ -896,9 +896,7 @@ pub fn grade_scenes(
     Ok(said_once(checks))
 }
 
-/// How a check whose cause an earlier one explains says so (the text report then leaves out its
-/// image paths: the first check's show the mistake).
-pub const SAME_MISTAKE: &str = "The same mistake as scene";
+pub use crate::report::SAME_MISTAKE;
 
 /// One cause, said once: a failed check with the same kind, diagnosis and hints as an earlier
 /// one (ex5's wrong bounce axis fails every particle scene alike) keeps its own figures but

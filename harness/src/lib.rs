@@ -4,12 +4,10 @@
 //! it and names the module for each step.
 
 pub mod cargo_build;
-pub mod check_id;
 pub mod commands;
 pub mod compare;
 pub mod contain;
 pub mod course;
-pub mod diagnostic;
 pub mod diff;
 pub mod engine;
 pub mod fixture;
@@ -24,20 +22,22 @@ pub mod markers;
 /// The image metric lives in its own crate (crates/metric); this keeps `crate::metric::...`.
 pub use kata_metric as metric;
 pub mod page;
-pub mod particles;
 pub mod plan;
 pub mod progress;
 pub mod reference;
-pub mod render;
-pub mod report;
 pub mod runner;
 pub mod sandbox;
 pub mod shader_report;
 pub mod simulation;
 pub mod submission;
-pub mod summary;
-pub mod wgsl;
 pub mod workspace;
+
+// Crates of their own (crates/), re-exported under their old module names so that
+// `crate::wgsl::...`, `crate::report::...` and `harness::diagnostic::...` paths keep working.
+pub use kata_diagnostic as diagnostic;
+pub use kata_particles as particles;
+pub use kata_report::{check_id, render, report, summary};
+pub use kata_wgsl as wgsl;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the
 /// reference manifest.

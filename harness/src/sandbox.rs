@@ -10,9 +10,10 @@
 //! program's first instruction, for everything it starts, and cannot be lifted.
 //!
 //! - **Build** ([`build_rules`]): cargo and rustc may read and execute the system and the
-//!   toolchain (`RUSTUP_HOME`, `CARGO_HOME`), read the framework (`headless/`, `shaders/`, the
-//!   workspace `Cargo.toml` and `Cargo.lock`), and write only their own stage (sources and a
-//!   private target directory). Not readable: `solutions/`, `reference/`, `harness/`, `tests/`,
+//!   toolchain (`RUSTUP_HOME`, `CARGO_HOME`), read the framework (`headless/`,
+//!   `crates/protocol/`, `shaders/`, the workspace `Cargo.toml` and `Cargo.lock`), and write
+//!   only their own stage (sources and a private target directory). Not readable:
+//!   `solutions/`, `reference/`, `harness/`, the grader's other crates, `tests/`,
 //!   the workspace's `target/` (other builds, the executable cache, run folders), other stages.
 //!   A private target directory is what makes that possible: a Landlock rule on a folder grants
 //!   everything beneath it, and the shared `target/debug` holds every other build. The
@@ -33,7 +34,6 @@
 use crate::contain::{Limits, CONTAIN_ARG};
 use crate::workspace::Workspace;
 use anyhow::Context;
-use serde::{Deserialize, Serialize};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -99,45 +99,8 @@ impl Rules {
     }
 }
 
-/// What a Landlock restriction achieved.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SandboxInfo {
-    /// `landlock`, or `none` when the kernel has no Landlock.
-    pub kind: String,
-    /// The Landlock ABI in force.
-    #[serde(default)]
-    pub abi: Option<u32>,
-    /// What is restricted: `files`, `network` (TCP), `signals` (and abstract unix sockets).
-    #[serde(default)]
-    pub restricts: Vec<String>,
-}
-
-impl SandboxInfo {
-    /// Files are restricted: the part that keeps solutions, references and other submissions
-    /// out of reach.
-    pub fn enforced(&self) -> bool {
-        self.restricts.iter().any(|r| r == "files")
-    }
-
-    /// One line for reports: `Landlock ABI 7 (files, network, signals)`.
-    pub fn line(&self) -> String {
-        match self.abi {
-            Some(abi) if self.enforced() => {
-                format!("Landlock ABI {abi} ({})", self.restricts.join(", "))
-            }
-            _ => "none (this kernel has no Landlock: the submission ran with the grader's rights)"
-                .to_string(),
-        }
-    }
-
-    fn none() -> SandboxInfo {
-        SandboxInfo {
-            kind: "none".into(),
-            abi: None,
-            restricts: Vec::new(),
-        }
-    }
-}
+/// What a Landlock restriction achieved: part of every report, so it lives with the report.
+pub use crate::report::SandboxInfo;
 
 /// Restricts the calling thread (and what it `exec`s) to `rules`. Paths that do not exist are
 /// left out (a machine without `/lib32`); an error is a ruleset the kernel refused.
@@ -364,15 +327,16 @@ fn cargo_home() -> Option<PathBuf> {
 }
 
 /// What cargo and rustc may touch while building the crate staged in `stage`: the system, the
-/// toolchain, the registry, the framework (`headless/`, `shaders/`, the workspace manifest and
-/// lock, and the configuration files cargo and rustup look for there), and, writable, the
-/// stage itself (its sources, lock and private target directory `target`, which may lie
-/// elsewhere).
+/// toolchain, the registry, the framework (`headless/`, `crates/protocol/`, `shaders/`, the
+/// workspace manifest and lock, and the configuration files cargo and rustup look for there),
+/// and, writable, the stage itself (its sources, lock and private target directory `target`,
+/// which may lie elsewhere).
 pub fn build_rules(workspace: &Workspace, stage: &Path, target: &Path) -> Rules {
     let root = &workspace.root;
     let mut read = system_read();
     read.extend([
         workspace.headless(),
+        workspace.protocol(),
         root.join("shaders"),
         root.join("Cargo.toml"),
         root.join("Cargo.lock"),
@@ -488,6 +452,7 @@ fn framework_key(workspace: &Workspace, manifest: &str) -> anyhow::Result<String
     ];
     files.extend(crate::cargo_build::files_under(vec![
         workspace.headless(),
+        workspace.protocol(),
         workspace.root.join("shaders"),
     ])?);
     files.sort();

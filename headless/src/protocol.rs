@@ -1,37 +1,20 @@
-//! The runner protocol: what the harness asks a submission's process to render, and what that
-//! process reports back. Both sides link this file, so they cannot disagree on the shape.
-//!
-//! The harness writes a [`Request`] as JSON and passes its path in `KATA_REQUEST`. The child
-//! renders each scene, writes the raw pixels of scene `N` to `output_dir/N.rgba` (tightly packed
-//! RGBA8, top row first) and rewrites `output_dir/response.json` ([`Response`]) after every
-//! scene, so a child killed half-way still leaves the scenes it finished. The child never scores
-//! anything: the harness reads the raw outputs, validates them and grades.
+//! The runner protocol as the framework sees it: the types of `kata-protocol` (crates/protocol),
+//! which the harness reads without linking wgpu, and their conversions to and from wgpu's.
 
-use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+pub use kata_protocol::*;
 
-/// Bumped whenever [`Request`] or [`Response`] changes shape.
-pub const PROTOCOL_VERSION: u32 = 3;
-
-/// The environment variable that carries the request file's path to the child.
-pub const REQUEST_ENV: &str = "KATA_REQUEST";
-
-/// The name of the response file inside the output directory.
-pub const RESPONSE_FILE: &str = "response.json";
-
-/// The pixel formats an exercise's target can have.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TargetFormat {
-    /// Bytes are stored as written: a clear colour of 0.392 becomes byte 100.
-    Rgba8Unorm,
-    /// Shader outputs are linear and stored sRGB-encoded, like most window surfaces.
-    Rgba8UnormSrgb,
+/// A protocol type's wgpu counterpart.
+pub trait ToWgpu {
+    /// wgpu's type.
+    type Wgpu;
+    /// The wgpu value.
+    fn to_wgpu(self) -> Self::Wgpu;
 }
 
-impl TargetFormat {
-    /// The wgpu format.
-    pub fn to_wgpu(self) -> wgpu::TextureFormat {
+impl ToWgpu for TargetFormat {
+    type Wgpu = wgpu::TextureFormat;
+
+    fn to_wgpu(self) -> wgpu::TextureFormat {
         match self {
             TargetFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
             TargetFormat::Rgba8UnormSrgb => wgpu::TextureFormat::Rgba8UnormSrgb,
@@ -39,110 +22,15 @@ impl TargetFormat {
     }
 }
 
-/// The per-frame values a scene supplies to `Exercise::render`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Frame {
-    /// Seconds since the animation started: what the course computes with `Instant::elapsed`.
-    pub time: f32,
-    /// Which variant of the exercise a bonus scene asks for (e.g. `linear-filter`, `repeat`),
-    /// as the exercise's course file names it; `None` for the exercise as the course states it.
-    #[serde(default)]
-    pub variant: Option<String>,
+/// Builds a protocol type from wgpu's.
+pub trait FromWgpu<T> {
+    /// The protocol value describing `from`.
+    fn from_info(from: &T) -> Self;
 }
 
-/// One scene to render.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SceneRequest {
-    /// The scene's name; also the stem of its output file.
-    pub name: String,
-    /// Target width in pixels (a multiple of 64 keeps readback rows aligned).
-    pub width: u32,
-    /// Target height in pixels.
-    pub height: u32,
-    /// Target format.
-    pub format: TargetFormat,
-    /// What `render` receives.
-    pub frame: Frame,
-    /// Named byte outputs to collect from `Exercise::output` after rendering (e.g. Exercise 4's
-    /// `checkerboard`), each written to `SCENE.NAME.bin`.
-    #[serde(default)]
-    pub outputs: Vec<String>,
-    /// For a particle simulation (Exercise 5): what to simulate.
-    #[serde(default)]
-    pub simulation: Option<SimulationRequest>,
-    /// For a post-processing scene (Exercise 6): the passes to run.
-    #[serde(default)]
-    pub post: Option<PostRequest>,
-}
-
-/// A post-processing chain to run (Exercise 6): the framework draws its own scene into a
-/// texture, then runs the student's fragment shaders as full-screen passes, in this order, the
-/// last one into the target. See `headless::post`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PostRequest {
-    /// Pass names in order (`threshold`, `blur_h`, `blur_v`, `composite`, `vignette`).
-    pub chain: Vec<String>,
-    /// Run every pass after the first once more on its own, fed from the file
-    /// `SCENE.PASS.input.rgba` (the reference's output of the pass before), and report that as
-    /// the pass's output: so a wrong threshold does not make a correct blur look wrong.
-    /// Without it each pass's output is the chained one.
-    #[serde(default)]
-    pub isolate: bool,
-}
-
-/// A particle simulation to run: the initial state, the steps, and when to read it back.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SimulationRequest {
-    /// File (in the output directory) holding the initial particles as raw `Particle`s.
-    pub initial: String,
-    /// How many particles it holds.
-    pub count: u32,
-    /// Seconds per step, the value of the `delta_time` uniform.
-    pub dt: f32,
-    /// Steps to run.
-    pub steps: u32,
-    /// Steps after which the particle buffer is read back to `SCENE.stepN.bin` (ascending;
-    /// the last is normally `steps`).
-    pub checkpoints: Vec<u32>,
-    /// The bonus effects' parameters (zero when the scene lists none).
-    pub effects: crate::particles::Effects,
-}
-
-/// What the harness asks the child to do.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Request {
-    /// [`PROTOCOL_VERSION`] of the harness that wrote it.
-    pub protocol: u32,
-    /// The exercise id ("ex2").
-    pub exercise: String,
-    /// The adapter to render on.
-    pub adapter: crate::AdapterChoice,
-    /// Where `Gpu::wgsl` reads shader files from.
-    pub shader_dir: PathBuf,
-    /// Where outputs and the response go.
-    pub output_dir: PathBuf,
-    /// The scenes, rendered in order.
-    pub scenes: Vec<SceneRequest>,
-}
-
-/// The adapter a run used, as recorded in every report.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct AdapterReport {
-    /// e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
-    pub name: String,
-    /// e.g. "llvmpipe".
-    pub driver: String,
-    /// e.g. "Mesa 22.3.6 (LLVM 15.0.6)".
-    pub driver_info: String,
-    /// e.g. "Vulkan".
-    pub backend: String,
-    /// e.g. "Cpu" or "DiscreteGpu".
-    pub device_type: String,
-}
-
-impl AdapterReport {
+impl FromWgpu<wgpu::AdapterInfo> for AdapterReport {
     /// Describes a wgpu adapter.
-    pub fn from_info(info: &wgpu::AdapterInfo) -> AdapterReport {
+    fn from_info(info: &wgpu::AdapterInfo) -> AdapterReport {
         AdapterReport {
             name: info.name.clone(),
             driver: info.driver.clone(),
@@ -151,62 +39,4 @@ impl AdapterReport {
             device_type: format!("{:?}", info.device_type),
         }
     }
-}
-
-/// How one scene went in the child.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(tag = "status", rename_all = "snake_case")]
-pub enum SceneOutcome {
-    /// The scene rendered and its pixels are in `file`. `gpu_errors` may still be non-empty:
-    /// wgpu validation errors do not stop a frame, they make its objects invalid.
-    Rendered {
-        /// The pixel file, relative to the output directory.
-        file: String,
-        /// wgpu validation errors raised while building or rendering this scene.
-        gpu_errors: Vec<String>,
-        /// Named outputs and simulation checkpoints that were written, in request order.
-        #[serde(default)]
-        outputs: Vec<OutputFile>,
-    },
-    /// The student's `new` or `render` panicked.
-    Panicked {
-        /// The panic message.
-        message: String,
-        /// `file:line:column` of the panic, when known.
-        location: Option<String>,
-        /// wgpu validation errors raised before the panic.
-        gpu_errors: Vec<String>,
-    },
-}
-
-/// A byte output the child wrote.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct OutputFile {
-    /// The output's name (`checkerboard`, `step100`).
-    pub name: String,
-    /// The file, relative to the output directory.
-    pub file: String,
-}
-
-/// One scene's entry in the response.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SceneResponse {
-    /// The scene's name, as requested.
-    pub name: String,
-    /// What happened.
-    #[serde(flatten)]
-    pub outcome: SceneOutcome,
-}
-
-/// What the child reports back. A scene missing from `scenes` never finished.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Response {
-    /// [`PROTOCOL_VERSION`] of the framework the submission was built with.
-    pub protocol: u32,
-    /// The adapter it rendered on, or `None` if none could be opened.
-    pub adapter: Option<AdapterReport>,
-    /// Why no GPU could be opened, when `adapter` is `None`.
-    pub gpu_error: Option<String>,
-    /// The scenes that finished, in order.
-    pub scenes: Vec<SceneResponse>,
 }

@@ -151,7 +151,7 @@ pub fn materialise(exercise: &str, name: &str) -> (PathBuf, Fixture) {
     let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = std::env::temp_dir()
         .join("shader-kata-fixtures")
-        .join(format!("{exercise}-{name}-{call}"));
+        .join(format!("{exercise}-{name}-{}-{call}", std::process::id()));
     let recipe = harness::fixture::Recipe {
         base: &fixture.base,
         embed_references: fixture.embed_references,

@@ -59,7 +59,7 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
     // Where the course came from, when it was not the folder the student is in: a harness run
     // from elsewhere grades another checkout's exercises, and should say so.
     if let Some(ws) = &report.workspace {
-        if ws.found_by != crate::workspace::FoundBy::CurrentDirectory {
+        if ws.found_by != crate::report::FoundBy::CurrentDirectory {
             let _ = writeln!(
                 out,
                 "{}",
@@ -134,7 +134,7 @@ fn write_check(out: &mut String, check: &CheckResult, style: &Style, with_body: 
 }
 
 /// Everything under a check's heading, one line per line, without the indentation.
-pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
+pub fn check_body(check: &CheckResult, style: &Style) -> String {
     let mut body = String::new();
     let message = if check.verdict == Verdict::Skipped {
         style.dim(&check.message)
@@ -183,7 +183,7 @@ pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
     }
     // A check that points at an earlier one for its cause shows its figures only: its images
     // stay in the JSON report and on the page, and the report for one mistake fits a screen.
-    let repeated = check.hints.is_empty() && check.message.contains(crate::grade::SAME_MISTAKE);
+    let repeated = check.hints.is_empty() && check.message.contains(crate::report::SAME_MISTAKE);
     for artifact in check.artifacts.iter().filter(|_| !repeated) {
         let _ = writeln!(
             body,
@@ -196,7 +196,7 @@ pub(crate) fn check_body(check: &CheckResult, style: &Style) -> String {
 }
 
 /// A check's points as its heading shows them, " [3/10]"; nothing for a 0-point gate.
-pub(crate) fn points(check: &CheckResult) -> String {
+pub fn points(check: &CheckResult) -> String {
     if check.max_score > 0.0 {
         format!(
             " [{}/{}]",

@@ -292,7 +292,7 @@ mod tests {
             check: Option<String>,
             diagnosis: Option<String>,
         }
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures");
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
         let mut seen = 0;
         for exercise in std::fs::read_dir(&root).unwrap() {
             let exercise = exercise.unwrap().path();

@@ -5,7 +5,7 @@ use super::arith::Variant;
 use super::causes::{self, Cause};
 use super::effects::{EffectName, EffectSet, WallObserver};
 use super::stepper::Simulation;
-use headless::Particle;
+use kata_protocol::Particle;
 use serde::Serialize;
 
 /// Ulps (of `max(1, |value|)`) per step that a correct GPU may drift from every CPU variant,
@@ -407,7 +407,7 @@ pub struct Comparison {
     /// The verdict.
     pub passed: bool,
     /// Which particles are out of tolerance (non-finite ones included), in index order: what
-    /// the student's page marks (`crate::page`).
+    /// the student's page marks (the harness's `page`).
     #[serde(skip)]
     pub out_of_tolerance_indices: Vec<usize>,
 }
