@@ -254,9 +254,9 @@ pub fn check_keeping(
             workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
         )?;
         // Nothing drawn: the source tells a culled triangle from one at w = 0.
+        // (After the exercise's own hints, which `grade_scenes` applied: evidence from the
+        // source is more specific than any hint written in advance.)
         crate::compare::clues::refine(&mut scene_checks, &files);
-        // Hints in the exercise's own words (its course file) for what the source told.
-        crate::compare::hints::apply(&mut scene_checks, &exercise.diagnosis_hints);
         // A wgpu error that an interface mismatch reported above predicts is not explained
         // again in every scene.
         let interface = checks

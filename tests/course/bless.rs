@@ -17,6 +17,7 @@ pub fn scratch_workspace(name: &str) -> PathBuf {
     for entry in [
         "Cargo.toml",
         "Cargo.lock",
+        "crates",
         "headless",
         "harness",
         "exercises",

@@ -19,7 +19,14 @@ pub fn scratch_course(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("harness")).unwrap();
     let real = root();
-    for entry in ["Cargo.toml", "Cargo.lock", "headless", "shaders", "target"] {
+    for entry in [
+        "Cargo.toml",
+        "Cargo.lock",
+        "crates",
+        "headless",
+        "shaders",
+        "target",
+    ] {
         std::os::unix::fs::symlink(real.join(entry), dir.join(entry)).unwrap();
     }
     for folder in ["exercises", "solutions"] {

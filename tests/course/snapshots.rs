@@ -7,7 +7,7 @@ fn settings() -> insta::Settings {
     let mut settings = insta::Settings::clone_current();
     let tmp = std::env::temp_dir().join("shader-kata-fixtures");
     settings.add_filter(&regex_escape(tmp.to_str().unwrap()), "[fixtures]");
-    settings.add_filter(r"(\[fixtures\]/ex\d-[a-z_]+)-\d+", "$1");
+    settings.add_filter(r"(\[fixtures\]/ex\d-[a-z_]+)(-\d+)+", "$1");
     settings.add_filter(r"-[0-9a-f]{10}/", "-[key]/");
     settings.add_filter(r"rendered on [^\n]*", "rendered on [adapter]");
     // The sandbox in force depends on the kernel (tests/course/sandbox.rs checks it).
