@@ -358,8 +358,8 @@ fn explain(
             ))
             .diagnose(Diagnosis::WrongColours)
             .hint(
-                "Check the vertex colours, the colour attribute's offset and format, and that \
-                 the fragment shader returns the interpolated colour unchanged.",
+                "Check where the colours come from (the vertex data, a uniform, a texture, or what \
+                 the fragment shader computes from them) and what the fragment shader returns.",
             );
     }
     check
