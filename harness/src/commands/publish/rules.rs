@@ -334,7 +334,7 @@ pub fn rewrite(
                     &text(),
                     relative,
                     "doctest = false\n",
-                    "doctest = false\n# The grader's unit tests are the instructor's (see harness/Cargo.toml).\ntest = false\n",
+                    "doctest = false\n# The grader's unit tests are the instructor's (see harness/Cargo.toml).\ntest = false\nbench = false\n",
                 )?
                 .into_bytes(),
             )
