@@ -33,18 +33,9 @@ pub struct CheckOptions {
     pub limits: crate::contain::Limits,
 }
 
-/// What a scene produced: its image and its named byte outputs (Exercise 4's `checkerboard`,
-/// Exercise 5's `stepN` checkpoints).
-#[derive(Debug, Clone)]
-pub struct SceneOutput {
-    /// The target, as rendered.
-    pub image: RgbaImage,
-    /// Named outputs, by name.
-    pub outputs: std::collections::BTreeMap<String, Vec<u8>>,
-}
-
-/// A scene's output, or the failed check that says why there is none.
-pub type SceneImage = Result<SceneOutput, Box<CheckResult>>;
+/// What a scene produced, or the failed check that says why there is none (the comparators'
+/// input, so it lives with them).
+pub use crate::compare::{SceneImage, SceneOutput};
 
 /// What running a built submission produced.
 pub struct Rendered {

@@ -5,9 +5,7 @@
 
 pub mod cargo_build;
 pub mod commands;
-pub mod compare;
 pub mod contain;
-pub mod course;
 pub mod diff;
 pub mod engine;
 pub mod fixture;
@@ -29,11 +27,11 @@ pub mod runner;
 pub mod sandbox;
 pub mod shader_report;
 pub mod simulation;
-pub mod submission;
-pub mod workspace;
 
 // Crates of their own (crates/), re-exported under their old module names so that
 // `crate::wgsl::...`, `crate::report::...` and `harness::diagnostic::...` paths keep working.
+pub use kata_compare as compare;
+pub use kata_course::{course, submission, workspace};
 pub use kata_diagnostic as diagnostic;
 pub use kata_particles as particles;
 pub use kata_report::{check_id, render, report, summary};

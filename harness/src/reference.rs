@@ -7,7 +7,6 @@ use anyhow::{bail, Context};
 use headless::protocol::AdapterReport;
 use image::RgbaImage;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -94,13 +93,8 @@ pub fn relative_path(exercise: &str, scene: &str) -> String {
     format!("{exercise}/{scene}.png")
 }
 
-/// SHA-256 of some bytes, lowercase hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
+/// SHA-256 of some bytes, lowercase hex (the course model's, which fingerprints with it).
+pub use crate::course::sha256_hex;
 
 impl References {
     /// Reads `dir/manifest.json`; a missing manifest is an empty one (nothing blessed yet).

@@ -1,7 +1,7 @@
 //! Exercise 5's grading side: the initial state a scene hands the submission, and the check of
 //! its particle buffer against the CPU reference ([`crate::particles`]) at the checkpoints.
 
-use crate::course::{SceneSpec, SimulationMode, SimulationSpec};
+use crate::course::{SceneSpec, SimulationSpec};
 use crate::particles::initial::{seeded, InitialCase};
 use crate::particles::policy::{check_run, Comparison, Policy};
 use crate::particles::stepper::Simulation;
@@ -64,10 +64,7 @@ fn make_initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
 
 /// The comparison policy a scene asks for.
 pub fn policy(sim: &SimulationSpec) -> Policy {
-    match sim.mode {
-        SimulationMode::Lockstep => Policy::lockstep(sim.every.unwrap_or(1)),
-        SimulationMode::EndOfRun => Policy::end_of_run(),
-    }
+    sim.policy()
 }
 
 /// Grades a scene's particle buffer at its checkpoints (`stepN` outputs).

@@ -36,7 +36,7 @@ impl Workspace {
             (dir, FoundBy::CurrentDirectory)
         } else {
             (
-                Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
                 FoundBy::CompiledIn,
             )
         };
@@ -99,7 +99,7 @@ mod tests {
 
     #[test]
     fn the_course_is_recognised_by_its_files_and_found_upward() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         assert!(is_course(&root));
         assert!(!is_course(&root.join("harness")));
         let found = root

@@ -1,5 +1,6 @@
-//! Compiles a copy of the course into the harness: every `*.toml` of `harness/course/` but
-//! `course.toml` becomes an entry of `EXERCISE_FILES` (see `src/course.rs`), in course order.
+//! Compiles a copy of the course into the course model: every `*.toml` of the workspace's
+//! `harness/course/` but `course.toml` becomes an entry of `EXERCISE_FILES` (see
+//! `src/course.rs`), in course order.
 //! The harness reads the graded workspace's `harness/course/` at run time (so that adding an
 //! exercise needs its course file and no rebuild); this copy is the fallback where a workspace
 //! has no such folder.
@@ -7,7 +8,8 @@
 use std::path::Path;
 
 fn main() {
-    let dir = Path::new(&std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo")).join("course");
+    let dir = Path::new(&std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"))
+        .join("../../harness/course");
     // A directory: cargo re-runs this script when any file in it is added, removed or changed.
     println!("cargo:rerun-if-changed={}", dir.display());
     let mut files: Vec<(String, String)> = std::fs::read_dir(&dir)

@@ -5,8 +5,8 @@
 
 use super::picture::graded_ssim;
 use crate::course::{ExerciseSpec, SceneSpec};
-use crate::grade::SceneImage;
 use crate::report::{CheckResult, Diagnosis};
+use crate::SceneImage;
 use image::RgbaImage;
 
 /// `check` (scene `i`'s failed image check) refined when the evidence shows that its variant

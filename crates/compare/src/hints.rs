@@ -8,31 +8,9 @@
 use crate::report::{CheckResult, Verdict};
 use std::collections::BTreeMap;
 
-/// The diagnoses an exercise's course file may give its own hint for: those the shared image
-/// comparators make (a hint for any other code would never be shown, so the course refuses it).
-pub const HINTABLE: &[&str] = &[
-    "nothing_rendered",
-    "nothing_drawn",
-    "w_zero",
-    "culled",
-    "uniform",
-    "channels_swapped",
-    "ignores_time",
-    "upside_down",
-    "mirrored",
-    "rotated",
-    "offset",
-    "scaled",
-    "srgb_encoded_twice",
-    "srgb_decoded",
-    "too_dark",
-    "too_bright",
-    "turns_in_degrees",
-    "rotates_wrong_way",
-    "rotation_speed",
-    "wrong_colours",
-    "differs",
-];
+/// The diagnoses an exercise's course file may give its own hint for (the course model holds the
+/// list, so that it can refuse others when it loads; it is this module's to keep true).
+pub use kata_course::vocabulary::HINTABLE;
 
 /// Replaces the hints of every failed check whose diagnosis the exercise has its own hint for.
 pub fn apply(checks: &mut [CheckResult], hints: &BTreeMap<String, String>) {
@@ -46,7 +24,7 @@ pub fn apply(checks: &mut [CheckResult], hints: &BTreeMap<String, String>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::check_id::CheckId;
+    use kata_report::check_id::CheckId;
 
     fn failed(diagnosis: &str) -> CheckResult {
         CheckResult::new(CheckId::from("scene:a"), "a scene", 1.0)
@@ -94,7 +72,7 @@ mod tests {
             "clues.rs",
         ] {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("src/compare")
+                .join("src")
                 .join(file);
             let source = std::fs::read_to_string(&path).unwrap();
             let source = source.split("#[cfg(test)]").next().unwrap();

@@ -11,9 +11,18 @@ use serde::{Deserialize, Serialize};
 
 /// The course files as this harness was compiled, the fallback where the graded workspace has
 /// no `harness/course/` folder ([`Course::load`]): `course.toml` (the format version) and every
-/// other `*.toml` there, one exercise each (`EXERCISE_FILES`, found by `harness/build.rs`).
-const COURSE_TOML: &str = include_str!("../course/course.toml");
+/// other `*.toml` there, one exercise each (`EXERCISE_FILES`, found by this crate's `build.rs`).
+const COURSE_TOML: &str = include_str!("../../../harness/course/course.toml");
 include!(concat!(env!("OUT_DIR"), "/course_files.rs"));
+
+/// The lowercase hex SHA-256 of `bytes`: the hashes of the reference manifest.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
 
 /// The course folder inside a workspace.
 pub const COURSE_DIR: &str = "harness/course";
@@ -128,13 +137,13 @@ pub struct ExerciseSpec {
     /// Hints in this exercise's own words (its constants, entry points, fields), by diagnosis:
     /// each replaces the generic hint of a failed scene with that diagnosis. The shared image
     /// comparators name no exercise's code; an exercise names its own here
-    /// (`compare/hints.rs`, whose `HINTABLE` lists the diagnoses a hint may be given for).
+    /// (`crate::vocabulary::HINTABLE` lists the diagnoses a hint may be given for).
     #[serde(default)]
     pub diagnosis_hints: std::collections::BTreeMap<String, String>,
     /// The graded situations.
     #[serde(rename = "scene")]
     pub scenes: Vec<SceneSpec>,
-    /// How hidden variants are derived from `--hidden-seed` (see [`crate::hidden`]).
+    /// How hidden variants are derived from `--hidden-seed` (see the engine's `hidden` module).
     pub hidden: HiddenSpec,
 }
 
@@ -216,7 +225,7 @@ impl ExerciseSpec {
             "shaders": shaders,
             "scenes": scenes,
         });
-        crate::reference::sha256_hex(decided.to_string().as_bytes())
+        sha256_hex(decided.to_string().as_bytes())
     }
 }
 
@@ -332,11 +341,21 @@ pub struct SimulationSpec {
 }
 
 impl SimulationSpec {
+    /// How the particle buffer is compared with the CPU reference: at every `every`-th step
+    /// (lockstep) or once at the end of the run.
+    pub fn policy(&self) -> crate::particles::policy::Policy {
+        use crate::particles::policy::Policy;
+        match self.mode {
+            SimulationMode::Lockstep => Policy::lockstep(self.every.unwrap_or(1)),
+            SimulationMode::EndOfRun => Policy::end_of_run(),
+        }
+    }
+
     /// The steps after which the buffer is read back. In lockstep mode the first is always
     /// step 1: a one-step interval is where a wrong dt or bounce shows plainly, before bounces
     /// blur it, so its comparison names the cause best.
     pub fn checkpoints(&self) -> Vec<u32> {
-        let mut steps = crate::simulation::policy(self).mode.checkpoints(self.steps);
+        let mut steps = self.policy().mode.checkpoints(self.steps);
         if self.mode == SimulationMode::Lockstep && steps.first() != Some(&1) {
             steps.insert(0, 1);
         }
@@ -479,7 +498,7 @@ impl SceneSpec {
 }
 
 /// The text of `harness/course/EX.toml` as [`Course::load`] reads it, for its hash in the
-/// reference manifest ([`crate::integrity`]).
+/// reference manifest (the engine's `integrity` module).
 pub fn exercise_file(exercise: &str) -> Option<String> {
     let name = format!("{exercise}.toml");
     let files = CourseFiles::of_workspace(&crate::workspace::Workspace::locate().root).ok()?;
@@ -556,7 +575,7 @@ impl Course {
             if ex.scenes.is_empty() {
                 bail!("course.toml: {} has no scene", ex.id);
             }
-            let hintable = crate::compare::hints::HINTABLE;
+            let hintable = crate::vocabulary::HINTABLE;
             if let Some(code) = ex
                 .diagnosis_hints
                 .keys()
@@ -595,12 +614,12 @@ impl Course {
                     }
                 }
                 for output in &scene.outputs {
-                    if !crate::compare::facts::FACTS.contains(&output.as_str()) {
+                    if !crate::vocabulary::FACTS.contains(&output.as_str()) {
                         bail!(
                             "course.toml: {}/{}: output `{output}` has no fact to grade it; the facts are {}",
                             ex.id,
                             scene.name,
-                            crate::compare::facts::FACTS.join(", ")
+                            crate::vocabulary::FACTS.join(", ")
                         );
                     }
                 }

@@ -17,8 +17,9 @@ pub const COURSE_CHECKERBOARD: (u32, u32, u32) = (256, 256, 32);
 const LIGHT: u8 = 255;
 const DARK: u8 = 80;
 
-/// The facts the grader knows, by the output name a scene lists in `outputs`.
-pub const FACTS: [&str; 1] = ["checkerboard"];
+/// The facts the grader knows, by the output name a scene lists in `outputs` (the course model
+/// holds the list, so that it can refuse others when it loads).
+pub use kata_course::vocabulary::FACTS;
 
 /// The title of the `output:SCENE:NAME` check.
 pub fn title(name: &str, scene: &SceneSpec) -> String {
