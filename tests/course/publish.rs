@@ -75,7 +75,7 @@ fn solution_only_runs() -> std::collections::HashSet<[String; 3]> {
 
 /// Files of the grader that compute an expected output themselves, with the course's own code
 /// for it (the student's grader needs them): ex4's `make_checkerboard`, printed in the course.
-const GRADER_REFERENCES: &[&str] = &["harness/src/compare/facts.rs"];
+const GRADER_REFERENCES: &[&str] = &["crates/compare/src/facts.rs"];
 
 /// The files under `dir` that hold a run of solution-only code, with the run.
 fn files_with_solution_code(

@@ -145,7 +145,7 @@ pub fn run(workspace: &Workspace, exercise: &str, adapter: &str, quiet: bool) ->
                 && String::from_utf8_lossy(&o.stderr).contains("instructor's autograder") => {}
         Ok(o) => findings.push(Finding::new(
             CHECK,
-            "harness/src/hidden.rs",
+            "crates/engine/src/hidden.rs",
             format!(
                 "hidden variants in the student edition should exit 2 saying the instructor's \
                  autograder grades them; exit {:?}: {}",

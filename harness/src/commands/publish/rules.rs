@@ -425,8 +425,8 @@ mod tests {
         for expected in [
             "crates/wgsl/src/tests",
             "crates/wgsl/src/tests/snapshots",
-            "harness/src/interface/tests.rs",
-            "harness/src/gpu_errors/cases.rs",
+            "crates/engine/src/interface/tests.rs",
+            "crates/engine/src/gpu_errors/cases.rs",
             "crates/report/src/render/test_reports.rs",
             "crates/report/src/render/snapshots",
         ] {

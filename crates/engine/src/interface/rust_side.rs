@@ -461,7 +461,7 @@ mod tests {
         let s = side(&crate::markers::strip(
             &std::fs::read_to_string(concat!(
                 env!("CARGO_MANIFEST_DIR"),
-                "/../solutions/ex2/src/main.rs"
+                "/../../solutions/ex2/src/main.rs"
             ))
             .unwrap(),
         ));
@@ -487,7 +487,7 @@ mod tests {
         let s = side(
             &std::fs::read_to_string(concat!(
                 env!("CARGO_MANIFEST_DIR"),
-                "/../solutions/ex4/src/main.rs"
+                "/../../solutions/ex4/src/main.rs"
             ))
             .unwrap(),
         );

@@ -3,7 +3,7 @@
 
 use super::*;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 /// A course file as a student sees it: without the solution markers (`crate::markers`), so
 /// line numbers are those of a submission made from the solution.
