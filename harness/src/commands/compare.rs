@@ -50,12 +50,11 @@ fn measure(a: &Path, b: &Path) -> anyhow::Result<serde_json::Value> {
     let (ia, ib) = (load(a)?, load(b)?);
     let score = graded_ssim(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
     let whole = ssim_rgb(&ia, &ib).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let hybrid = image_compare::rgb_hybrid_compare(
-        &image::DynamicImage::ImageRgba8(ia).to_rgb8(),
-        &image::DynamicImage::ImageRgba8(ib).to_rgb8(),
-    )
-    .map(|s| s.score)
-    .ok();
+    // image-compare's RGB hybrid score, through the metric's variants (the one place the
+    // grader's crates call image-compare).
+    let hybrid = crate::metric::variants::MetricVariant::ImageCompareHybrid
+        .score(&ia, &ib)
+        .ok();
     Ok(serde_json::json!({
         "a": a.display().to_string(),
         "b": b.display().to_string(),

@@ -1,4 +1,4 @@
-//! What the sandbox (`crate::sandbox`) costs each child, for `harness bench`:
+//! What the sandbox (`kata_engine::sandbox`) costs each child, for `harness bench`:
 //!
 //! - `sandbox/setup`: building and enforcing a run's Landlock ruleset (opening each allowed
 //!   path, `landlock_create_ruleset`, `add_rule`s, `restrict_self`), in a fresh thread, less
@@ -10,9 +10,9 @@
 //!   whose Landlock predates UDP rules; left out where `unshare` is missing or refused.
 
 use super::{median_seconds, BenchFigure};
-use crate::contain::{self, Limits};
-use crate::sandbox;
 use anyhow::Context;
+use kata_engine::contain::{self, Limits};
+use kata_engine::sandbox;
 use std::path::Path;
 use std::process::{Command, Stdio};
 

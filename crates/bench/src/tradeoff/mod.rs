@@ -13,7 +13,6 @@ use crate::grade::CheckOptions;
 use crate::workspace::Workspace;
 use std::fmt::Write;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 /// What `harness tradeoff` does.
 #[derive(Debug, Clone)]
@@ -30,15 +29,11 @@ pub struct TradeoffOptions {
     pub check: CheckOptions,
 }
 
-/// Measures everything and writes the report; exit 2 if it could not.
-pub fn run(options: &TradeoffOptions) -> ExitCode {
-    match write_report(options) {
-        Ok(path) => {
-            println!("wrote {}", path.display());
-            ExitCode::SUCCESS
-        }
-        Err(e) => super::harness_failure(&e, crate::render::Format::Text),
-    }
+/// Measures everything and writes the report; an error if it could not (the harness exits 2).
+pub fn run(options: &TradeoffOptions) -> anyhow::Result<()> {
+    let path = write_report(options)?;
+    println!("wrote {}", path.display());
+    Ok(())
 }
 
 fn write_report(options: &TradeoffOptions) -> anyhow::Result<PathBuf> {
@@ -49,7 +44,7 @@ fn write_report(options: &TradeoffOptions) -> anyhow::Result<PathBuf> {
         }
     };
     // The metric timings depend on the build and on how busy the machine is.
-    println!("# {}", super::bench::Context::now().line());
+    println!("# {}", crate::Context::now().line());
     let workspace = Workspace::locate();
     let course = Course::load()?;
     let built = samples::build_all(&workspace, &course, &options.check, &progress)?;
