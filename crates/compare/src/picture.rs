@@ -3,7 +3,7 @@
 
 use super::diagnose::{Mask, PERMUTATIONS};
 use super::{fraction_not, rgb};
-use crate::metric::region::{drawn_either_grown, region_and_whole_ssim, region_ssim, DRAWN_LEVELS};
+use crate::metric::region::{self, graded_and_whole, region_ssim};
 use crate::metric::ssim::{ColourSsim, SsimError};
 use crate::report::{CheckResult, Diagnosis};
 use image::RgbaImage;
@@ -44,9 +44,6 @@ pub(super) fn stored_in(target: Option<headless::protocol::TargetFormat>) -> Str
     }
 }
 
-/// Radius by which the drawn region is grown: the SSIM window's, so that edges count.
-const REGION_GROWTH: u32 = 5;
-
 /// The graded score: canonical SSIM per channel over the region drawn in either image (see
 /// [`crate::metric::region`]), against the background the reference shows at its corner.
 pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsim, SsimError> {
@@ -54,16 +51,18 @@ pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsi
     region_ssim(actual, expected, &region)
 }
 
-/// [`graded_ssim`] and the whole-image SSIM, `(graded, whole)`, from one SSIM map per channel.
+/// [`graded_ssim`] and the whole-image SSIM, `(graded, whole)`, from one SSIM map per channel:
+/// the metric's [`crate::metric::region::graded_and_whole`], which the bench times.
 pub fn graded_and_whole_ssim(
     actual: &RgbaImage,
     expected: &RgbaImage,
 ) -> Result<(ColourSsim, ColourSsim), SsimError> {
-    let region = graded_region(actual, expected)?;
-    region_and_whole_ssim(actual, expected, &region)
+    graded_and_whole(actual, expected)
 }
 
-/// The region [`graded_ssim`] averages over, or why the images cannot be compared.
+/// The region [`graded_ssim`] averages over ([`crate::metric::region::graded_region`]), or why
+/// the images cannot be compared (the same refusals as
+/// [`crate::metric::region::graded_and_whole`]).
 fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, SsimError> {
     if actual.dimensions() != expected.dimensions() {
         return Err(SsimError::SizeMismatch {
@@ -77,15 +76,7 @@ fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, 
     if width < 11 || height < 11 {
         return Err(SsimError::TooSmall { width, height });
     }
-    let bg = expected.get_pixel(0, 0);
-    let background = [bg[0], bg[1], bg[2]];
-    Ok(drawn_either_grown(
-        actual,
-        expected,
-        background,
-        DRAWN_LEVELS,
-        REGION_GROWTH as usize,
-    ))
+    Ok(region::graded_region(actual, expected))
 }
 
 /// Grades one scene by SSIM and explains a failure.
