@@ -64,10 +64,19 @@ impl<const C: usize> Rows for Channel<'_, C> {
     fn load(&self, y: usize, a: &mut [f32], b: &mut [f32]) {
         let row = 4 * self.width * y..4 * self.width * (y + 1);
         for (out, src) in [(a, &self.a[row.clone()]), (b, &self.b[row])] {
-            for (o, px) in out.iter_mut().zip(src.chunks_exact(4)) {
-                *o = f32::from(px[C]);
-            }
+            channel_row::<C>(out, src);
         }
+    }
+}
+
+/// Channel `C` of a row of RGBA8 pixels as f32 (exact: integers below 256). Each pixel is
+/// read as one little-endian u32 and the channel shifted out, so the loads are contiguous and
+/// the loop vectorises (a byte-strided load did not).
+#[inline(always)]
+pub(crate) fn channel_row<const C: usize>(out: &mut [f32], src: &[u8]) {
+    let (pixels, _) = src.as_chunks::<4>();
+    for (o, px) in out.iter_mut().zip(pixels) {
+        *o = ((u32::from_le_bytes(*px) >> (8 * C)) & 0xff) as f32;
     }
 }
 
@@ -365,14 +374,24 @@ fn filter_band<R: Rows, S: Sink>(band: Band<'_, R, S>) {
             if top + i > r {
                 break;
             }
-            let [mx, my, mss, mdd]: [&[f32]; MAPS] =
-                std::array::from_fn(|m| &moments[m * ow..][..ow]);
             let out = &mut work.out[..ow];
-            for x in 0..ow {
-                out[x] = ssim_pixel(mx[x], my[x], mss[x], mdd[x], shift);
-            }
+            ssim_row(out, moments, shift);
             sink.take(top + i, out);
         }
+    }
+}
+
+/// One map row's SSIM values from its four moment rows (`moments`: `MAPS` rows of
+/// `out.len()`, in map order). Zipped iterators, not indices, so that no bounds check keeps
+/// the loop (and its division) from vectorising.
+#[inline(always)]
+fn ssim_row(out: &mut [f32], moments: &[f32], shift: f32) {
+    let n = out.len();
+    let (mx, rest) = moments.split_at(n);
+    let (my, rest) = rest.split_at(n);
+    let (mss, mdd) = rest.split_at(n);
+    for ((((o, &x), &y), &ss), &dd) in out.iter_mut().zip(mx).zip(my).zip(mss).zip(&mdd[..n]) {
+        *o = ssim_pixel(x, y, ss, dd, shift);
     }
 }
 

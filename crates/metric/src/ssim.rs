@@ -404,18 +404,23 @@ fn in_order(rows: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) -> f6
 }
 
 /// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
-/// lanes (which vectorises and cannot overflow: 255 * 65536 < 2^32), then added up in u64.
+/// lanes, four pixels (16 bytes, one lane per byte) at a time, which vectorises and cannot
+/// overflow (255 * 65536 < 2^32); the lanes of each channel are then added up in u64.
 fn channel_sums(raw: &[u8]) -> [u64; 3] {
     let mut total = [0u64; 3];
     for block in raw.chunks(4 << 16) {
-        let mut acc = [0u32; 4];
-        for px in block.chunks_exact(4) {
-            for (s, &v) in acc.iter_mut().zip(px) {
+        let mut acc = [0u32; 16];
+        let (quads, rest) = block.as_chunks::<16>();
+        for quad in quads {
+            for (s, &v) in acc.iter_mut().zip(quad) {
                 *s += u32::from(v);
             }
         }
-        for (t, &s) in total.iter_mut().zip(&acc) {
-            *t += u64::from(s);
+        for (i, &v) in rest.iter().enumerate() {
+            acc[i] += u32::from(v);
+        }
+        for (c, t) in total.iter_mut().enumerate() {
+            *t += (0..4).map(|q| u64::from(acc[4 * q + c])).sum::<u64>();
         }
     }
     total
