@@ -2,9 +2,10 @@
 //! passes, the per-pixel formula, and the row bands over threads.
 //!
 //! Four moment maps of each input row (shifted a, b, a*a + b*b, (a - b)^2) go through an
-//! 11-tap horizontal pass into a 12-row ring; an 11-tap vertical pass makes two map rows at a
-//! time (they share 10 of their 12 input rows); each map row's SSIM values go to a [`Sink`]
-//! as they come out. Everything is f32 over contiguous rows, so it vectorises; the band is a
+//! 11-tap horizontal pass into a 14-row ring; the 11-tap vertical pass and the SSIM formula
+//! then make four map rows at a time (they share 10 of their 14 input rows), 64 columns at a
+//! time, so that the ring rows a chunk reads and the moments it makes stay in L1; each map
+//! row's SSIM values go to a [`Sink`] as they come out. Everything is f32 over contiguous rows, so it vectorises; the band is a
 //! [`Kernel`], so it runs at the widest vector width the CPU has ([`crate::simd`]). Where rows
 //! come from ([`Rows`]: planes, or one channel of RGBA8 images) and where values go are
 //! traits with `#[inline(always)]` methods, so that they are compiled into the same copy.
@@ -150,9 +151,7 @@ pub(crate) struct Workspace {
     products: Vec<f32>,
     /// Horizontally filtered rows, a ring of SLOTS slots, each `MAPS * ow`.
     ring: Vec<f32>,
-    /// Vertically filtered moments for the current pair of output rows, `2 * MAPS * ow`.
-    moments: Vec<f32>,
-    /// SSIM of the current output row, `ow`.
+    /// SSIM of the current group of output rows, `GROUP * ow`.
     out: Vec<f32>,
 }
 
@@ -192,32 +191,8 @@ fn taps11(out: &mut [f32], s: [&[f32]; WIN], w: &[f32; RADIUS + 1]) {
     }
 }
 
-/// Ring slots: one more than the window, so two output rows can be filtered together.
-const SLOTS: usize = WIN + 1;
-
-/// Two vertically adjacent outputs at once: `out0` from taps s[0..11], `out1` from s[1..12].
-/// They share 10 of their 12 input rows, so this needs 12 loads per pair instead of 22.
-#[inline(always)]
-fn taps11_pair(out0: &mut [f32], out1: &mut [f32], s: [&[f32]; SLOTS], w: &[f32; RADIUS + 1]) {
-    let n = out0.len();
-    let out1 = &mut out1[..n];
-    let [s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11] = s.map(|r| &r[..n]);
-    let [w0, w1, w2, w3, w4, w5] = *w;
-    for x in 0..n {
-        out0[x] = w0 * (s0[x] + s10[x])
-            + w1 * (s1[x] + s9[x])
-            + w2 * (s2[x] + s8[x])
-            + w3 * (s3[x] + s7[x])
-            + w4 * (s4[x] + s6[x])
-            + w5 * s5[x];
-        out1[x] = w0 * (s1[x] + s11[x])
-            + w1 * (s2[x] + s10[x])
-            + w2 * (s3[x] + s9[x])
-            + w3 * (s4[x] + s8[x])
-            + w4 * (s5[x] + s7[x])
-            + w5 * s6[x];
-    }
-}
+/// Ring slots: the window and the rest of a group ([`GROUP`] map rows filtered together).
+const SLOTS: usize = WIN + GROUP - 1;
 
 /// Most threads one SSIM uses.
 const MAX_THREADS: usize = 8;
@@ -310,9 +285,9 @@ fn filter_band<R: Rows, S: Sink>(band: Band<'_, R, S>) {
     let at = |y: usize, m: usize| ((y % SLOTS) * MAPS + m) * ow;
 
     work.products.resize(MAPS * width, 0.0);
-    work.ring.resize(SLOTS * MAPS * ow, 0.0);
-    work.moments.resize(2 * MAPS * ow, 0.0);
-    work.out.resize(ow, 0.0);
+    // CHUNK more: the vertical pass's last chunk of a row reads past it.
+    work.ring.resize(SLOTS * MAPS * ow + CHUNK, 0.0);
+    work.out.resize(GROUP * ow, 0.0);
 
     for y in first..first + count + 2 * RADIUS {
         // Moment maps of input row y, shifted.
@@ -342,56 +317,95 @@ fn filter_band<R: Rows, S: Sink>(band: Band<'_, R, S>) {
         }
 
         // Map row first + o covers input rows first + o ..= first + o + 10. Rows are emitted
-        // in pairs (o - 1, o) once o is odd; a final unpaired row (odd count) alone. A pair
-        // computes each row exactly as a single row would, so bands may start anywhere.
+        // in groups of GROUP (o - 3 ..= o) once o + 1 is a multiple of GROUP, and the last
+        // count % GROUP rows together at the end. A group computes each row exactly as a
+        // single row would, so bands may start anywhere.
         let Some(o) = (y + 1).checked_sub(WIN + first) else {
             continue;
         };
-        let r = first + o;
-        let ring = &work.ring;
-        let (m0, m1) = work.moments.split_at_mut(MAPS * ow);
-        let top = if o % 2 == 1 {
-            for (m, (d0, d1)) in m0
-                .chunks_exact_mut(ow)
-                .zip(m1.chunks_exact_mut(ow))
-                .enumerate()
-            {
-                let rows = std::array::from_fn(|k| &ring[at(r - 1 + k, m)..][..ow]);
-                taps11_pair(d0, d1, rows, &w);
-            }
-            r - 1
+        let rows = if (o + 1) % GROUP == 0 {
+            GROUP
         } else if o + 1 == count {
-            for (m, dst) in m0.chunks_exact_mut(ow).enumerate() {
-                let rows = std::array::from_fn(|k| &ring[at(r + k, m)..][..ow]);
-                taps11(dst, rows, &w);
-            }
-            r
+            count % GROUP
         } else {
             continue;
         };
-
-        for (i, moments) in work.moments.chunks_exact(MAPS * ow).enumerate() {
-            if top + i > r {
-                break;
-            }
-            let out = &mut work.out[..ow];
-            ssim_row(out, moments, shift);
-            sink.take(top + i, out);
+        let top = first + o + 1 - rows;
+        let out = &mut work.out[..GROUP * ow];
+        match rows {
+            4 => vertical_and_ssim::<4>(out, &work.ring, top, ow, shift, &w),
+            3 => vertical_and_ssim::<3>(out, &work.ring, top, ow, shift, &w),
+            2 => vertical_and_ssim::<2>(out, &work.ring, top, ow, shift, &w),
+            _ => vertical_and_ssim::<1>(out, &work.ring, top, ow, shift, &w),
+        }
+        for (i, values) in out.chunks_exact(ow).take(rows).enumerate() {
+            sink.take(top + i, values);
         }
     }
 }
 
-/// One map row's SSIM values from its four moment rows (`moments`: `MAPS` rows of
-/// `out.len()`, in map order). Zipped iterators, not indices, so that no bounds check keeps
-/// the loop (and its division) from vectorising.
+/// Map rows filtered vertically at once: a group of GROUP shares 10 of its 14 input rows, so
+/// it loads 3.5 ring rows per map row instead of 11.
+const GROUP: usize = 4;
+
+/// Map columns whose moments are filtered, then turned into SSIM, before the next: the
+/// moments of a chunk (MAPS x GROUP x CHUNK) stay in L1.
+const CHUNK: usize = 64;
+
+/// The vertical pass and the SSIM formula for `N` map rows `top..top + N` (N <= GROUP): for
+/// each chunk of CHUNK columns, the 11-tap vertical pass over each moment map's ring rows
+/// `top..top + N + 10`, then each row's SSIM values into `out` (`N` rows of `ow`). Every
+/// chunk is a whole CHUNK wide, so that its loops have a fixed length (no bounds checks, full
+/// vectors); the last one reads past the row into the next (or the ring's padding) and only
+/// its first `ow - c0` values are kept.
 #[inline(always)]
-fn ssim_row(out: &mut [f32], moments: &[f32], shift: f32) {
-    let n = out.len();
-    let (mx, rest) = moments.split_at(n);
-    let (my, rest) = rest.split_at(n);
-    let (mss, mdd) = rest.split_at(n);
-    for ((((o, &x), &y), &ss), &dd) in out.iter_mut().zip(mx).zip(my).zip(mss).zip(&mdd[..n]) {
-        *o = ssim_pixel(x, y, ss, dd, shift);
+fn vertical_and_ssim<const N: usize>(
+    out: &mut [f32],
+    ring: &[f32],
+    top: usize,
+    ow: usize,
+    shift: f32,
+    w: &[f32; RADIUS + 1],
+) {
+    let at = |y: usize, m: usize| ((y % SLOTS) * MAPS + m) * ow;
+    let mut moments = [[[0.0f32; CHUNK]; N]; MAPS];
+    let mut values = [0.0f32; CHUNK];
+    let mut c0 = 0;
+    while c0 < ow {
+        let n = CHUNK.min(ow - c0);
+        for (m, dst) in moments.iter_mut().enumerate() {
+            let s: [&[f32; CHUNK]; SLOTS] = std::array::from_fn(|k| {
+                let start = at(top + k, m) + c0;
+                ring[start..start + CHUNK].try_into().expect("CHUNK values")
+            });
+            for (j, o) in dst.iter_mut().enumerate() {
+                taps11_fixed(o, std::array::from_fn(|k| s[j + k]), w);
+            }
+        }
+        for (j, row) in out.chunks_exact_mut(ow).take(N).enumerate() {
+            let [mx, my, mss, mdd] = [0, 1, 2, 3].map(|m| &moments[m][j]);
+            for x in 0..CHUNK {
+                values[x] = ssim_pixel(mx[x], my[x], mss[x], mdd[x], shift);
+            }
+            row[c0..c0 + n].copy_from_slice(&values[..n]);
+        }
+        c0 += n;
+    }
+}
+
+/// [`taps11`] over CHUNK columns, the same operations in the same order, on arrays of fixed
+/// length.
+#[inline(always)]
+fn taps11_fixed(out: &mut [f32; CHUNK], s: [&[f32; CHUNK]; WIN], w: &[f32; RADIUS + 1]) {
+    let [s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10] = s;
+    let [w0, w1, w2, w3, w4, w5] = *w;
+    for x in 0..CHUNK {
+        out[x] = w0 * (s0[x] + s10[x])
+            + w1 * (s1[x] + s9[x])
+            + w2 * (s2[x] + s8[x])
+            + w3 * (s3[x] + s7[x])
+            + w4 * (s4[x] + s6[x])
+            + w5 * s5[x];
     }
 }
 

@@ -8,8 +8,9 @@
 //! convolution over the (w-10)x(h-10) interior gives the same mean without any padding.
 //!
 //! Implementation: four moment maps, a, b, a*a + b*b and (a-b)^2, are filtered separably:
-//! an 11-tap horizontal pass per input row into a 12-row ring buffer, then an 11-tap vertical
-//! pass that produces two output rows at a time (they share 10 of their 12 input rows). Those
+//! an 11-tap horizontal pass per input row into a 14-row ring buffer, then an 11-tap vertical
+//! pass that produces four output rows at a time (they share 10 of their 14 input rows), in
+//! chunks of 64 columns that go straight on to the SSIM formula (`filter.rs`). Those
 //! four maps carry everything SSIM needs, one fewer than skimage's five (see below). All
 //! filtering is f32 over contiguous rows (so it auto-vectorises) with no allocation per pixel;
 //! only the sums for the mean are f64.
@@ -631,7 +632,7 @@ mod tests {
 
     /// The textbook definition, straight from the paper in f64: a full 2-D 11x11 window per
     /// output pixel, covariance as E[ab] - E[a]E[b]. Slow, but independent of the separable,
-    /// ring-buffered, paired-row and var(a - b) machinery above.
+    /// ring-buffered, grouped-row, chunked and var(a - b) machinery above.
     fn naive_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Vec<f64> {
         let g: Vec<f64> = (0..WIN)
             .map(|i| (-((i as f64 - 5.0).powi(2)) / (2.0 * SIGMA * SIGMA)).exp())
@@ -667,7 +668,8 @@ mod tests {
     #[test]
     fn matches_naive_definition() {
         let mut rng = Rng(31337);
-        // Odd and even output heights exercise both the paired and the single-row path.
+        // Map heights 1, 2, 14 and 11 exercise groups of 4 and the last 1, 2 and 3 rows; map
+        // widths 1, 2, 9 and 23, a last chunk that reaches past the row.
         for (w, h) in [(11, 11), (12, 12), (19, 24), (33, 21)] {
             let a = noise_plane(&mut rng, w * h);
             let b: Vec<f32> = a
