@@ -6,6 +6,7 @@
 //! (grown by the window's radius, so edges count) makes the score about the shape.
 
 use super::ssim::{ssim_rgb_region, ssim_rgb_region_and_whole, ColourSsim, SsimError};
+use crate::simd::Kernel;
 use image::RgbaImage;
 
 /// Mean SSIM per channel over the pixels where `region` is true (`region` has one entry per
@@ -84,22 +85,90 @@ pub fn drawn_either_grown(
     }
     let threads = super::ssim::threads(width, height).min(height);
     let bands = |len: usize| (0..threads).map(move |t| t * len / threads..(t + 1) * len / threads);
-    let [b0, b1, b2] = background;
-    let drawn = |p: &[u8]| {
-        (p[0].abs_diff(b0) > levels) | (p[1].abs_diff(b1) > levels) | (p[2].abs_diff(b2) > levels)
-    };
+    let path = crate::simd::path();
     // Rows first: drawn in either image, then OR-ed over `radius` left and right.
     let mut rows = vec![false; width * height];
     let row_pass = |first: usize, band: &mut [bool]| {
+        let pass = RowPass {
+            a: a.as_raw(),
+            b: b.as_raw(),
+            width,
+            background,
+            levels,
+            radius,
+            first,
+            band,
+        };
+        crate::simd::run_on(path, pass);
+    };
+    // Then columns: each row ORs the rows within `radius` above and below it.
+    let mut out = vec![false; width * height];
+    in_bands(&mut rows, width, bands(height), &row_pass);
+    let rows = &rows;
+    in_bands(
+        &mut out,
+        width,
+        bands(height),
+        &|first: usize, band: &mut [bool]| {
+            let pass = ColumnPass {
+                rows,
+                width,
+                height,
+                radius,
+                first,
+                band,
+            };
+            crate::simd::run_on(path, pass);
+        },
+    );
+    out
+}
+
+/// The row pass of [`drawn_either_grown`] for the rows of `band` (from image row `first`), at
+/// the best vector width ([`crate::simd`]).
+struct RowPass<'a> {
+    a: &'a [u8],
+    b: &'a [u8],
+    width: usize,
+    background: [u8; 3],
+    levels: u8,
+    radius: usize,
+    first: usize,
+    band: &'a mut [bool],
+}
+
+impl Kernel for RowPass<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let RowPass {
+            a,
+            b,
+            width,
+            background,
+            levels,
+            radius,
+            first,
+            band,
+        } = self;
+        // A pixel is read as one little-endian u32 (contiguous loads that vectorise), its
+        // channels shifted out.
+        let drawn = |p: &[u8; 4]| {
+            let w = u32::from_le_bytes(*p);
+            let mut any = false;
+            for (c, &bg) in background.iter().enumerate() {
+                any |= (((w >> (8 * c)) & 0xff) as u8).abs_diff(bg) > levels;
+            }
+            any
+        };
         let mut either = vec![false; width];
         for (i, dst) in band.chunks_exact_mut(width).enumerate() {
             let bytes = 4 * width * (first + i)..4 * width * (first + i + 1);
-            let (ra, rb) = (&a.as_raw()[bytes.clone()], &b.as_raw()[bytes]);
-            for ((e, pa), pb) in either
-                .iter_mut()
-                .zip(ra.chunks_exact(4))
-                .zip(rb.chunks_exact(4))
-            {
+            let (ra, rb) = (
+                a[bytes.clone()].as_chunks::<4>().0,
+                b[bytes].as_chunks::<4>().0,
+            );
+            for ((e, pa), pb) in either.iter_mut().zip(ra).zip(rb) {
                 *e = drawn(pa) | drawn(pb);
             }
             for off in 0..=radius.min(width - 1) {
@@ -113,29 +182,61 @@ pub fn drawn_either_grown(
                 }
             }
         }
-    };
-    // Then columns: each row ORs the rows within `radius` above and below it.
-    let mut out = vec![false; width * height];
-    let column_pass = |rows: &[bool], first: usize, band: &mut [bool]| {
+    }
+}
+
+/// Columns of the region OR-ed at a time by the column pass: one pass over the rows within `radius` keeps
+/// them in registers instead of writing the output row back after each.
+const COLUMNS: usize = 64;
+
+/// The column pass of [`drawn_either_grown`] for the rows of `band` (from row `first`) over
+/// the row pass's `rows`, at the best vector width ([`crate::simd`]).
+struct ColumnPass<'a> {
+    rows: &'a [bool],
+    width: usize,
+    height: usize,
+    radius: usize,
+    first: usize,
+    band: &'a mut [bool],
+}
+
+impl Kernel for ColumnPass<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let ColumnPass {
+            rows,
+            width,
+            height,
+            radius,
+            first,
+            band,
+        } = self;
         for (i, dst) in band.chunks_exact_mut(width).enumerate() {
             let y = first + i;
             let (top, bottom) = (y.saturating_sub(radius), (y + radius).min(height - 1));
-            for src in rows[top * width..(bottom + 1) * width].chunks_exact(width) {
-                for (t, s) in dst.iter_mut().zip(src) {
-                    *t |= *s;
+            let sources = &rows[top * width..(bottom + 1) * width];
+            let (whole, tail) = dst.as_chunks_mut::<COLUMNS>();
+            for (k, chunk) in whole.iter_mut().enumerate() {
+                let mut acc = [false; COLUMNS];
+                for src in sources.chunks_exact(width) {
+                    let src: &[bool; COLUMNS] = src[k * COLUMNS..][..COLUMNS]
+                        .try_into()
+                        .expect("COLUMNS entries");
+                    for (t, &s) in acc.iter_mut().zip(src) {
+                        *t |= s;
+                    }
+                }
+                *chunk = acc;
+            }
+            let done = width - tail.len();
+            for src in sources.chunks_exact(width) {
+                for (t, &s) in tail.iter_mut().zip(&src[done..]) {
+                    *t |= s;
                 }
             }
         }
-    };
-    in_bands(&mut rows, width, bands(height), &row_pass);
-    let rows = &rows;
-    in_bands(
-        &mut out,
-        width,
-        bands(height),
-        &|first: usize, band: &mut [bool]| column_pass(rows, first, band),
-    );
-    out
+    }
 }
 
 /// Calls `f(first_row, band)` for consecutive row bands of `out` (`width` entries a row), the

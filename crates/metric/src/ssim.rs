@@ -404,27 +404,39 @@ fn in_order(rows: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) -> f6
     rows.into_iter().fold(0.0, |total, s| total + *s.borrow())
 }
 
+/// Per-channel sums (R, G, B) of an RGBA8 buffer, at the best vector width ([`simd`]).
+fn channel_sums(raw: &[u8]) -> [u64; 3] {
+    simd::run(ChannelTotals(raw))
+}
+
 /// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
 /// lanes, four pixels (16 bytes, one lane per byte) at a time, which vectorises and cannot
 /// overflow (255 * 65536 < 2^32); the lanes of each channel are then added up in u64.
-fn channel_sums(raw: &[u8]) -> [u64; 3] {
-    let mut total = [0u64; 3];
-    for block in raw.chunks(4 << 16) {
-        let mut acc = [0u32; 16];
-        let (quads, rest) = block.as_chunks::<16>();
-        for quad in quads {
-            for (s, &v) in acc.iter_mut().zip(quad) {
-                *s += u32::from(v);
+struct ChannelTotals<'a>(&'a [u8]);
+
+impl simd::Kernel for ChannelTotals<'_> {
+    type Output = [u64; 3];
+    #[inline(always)]
+    fn run(self) -> [u64; 3] {
+        let raw = self.0;
+        let mut total = [0u64; 3];
+        for block in raw.chunks(4 << 16) {
+            let mut acc = [0u32; 16];
+            let (quads, rest) = block.as_chunks::<16>();
+            for quad in quads {
+                for (s, &v) in acc.iter_mut().zip(quad) {
+                    *s += u32::from(v);
+                }
+            }
+            for (i, &v) in rest.iter().enumerate() {
+                acc[i] += u32::from(v);
+            }
+            for (c, t) in total.iter_mut().enumerate() {
+                *t += (0..4).map(|q| u64::from(acc[4 * q + c])).sum::<u64>();
             }
         }
-        for (i, &v) in rest.iter().enumerate() {
-            acc[i] += u32::from(v);
-        }
-        for (c, t) in total.iter_mut().enumerate() {
-            *t += (0..4).map(|q| u64::from(acc[4 * q + c])).sum::<u64>();
-        }
+        total
     }
-    total
 }
 
 fn check_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<(), SsimError> {
