@@ -410,29 +410,38 @@ fn channel_sums(raw: &[u8]) -> [u64; 3] {
 }
 
 /// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
-/// lanes, four pixels (16 bytes, one lane per byte) at a time, which vectorises and cannot
-/// overflow (255 * 65536 < 2^32); the lanes of each channel are then added up in u64.
+/// lanes, 16 pixels at a time (each read as one little-endian u32 word, its channels masked
+/// out), which vectorises and cannot overflow (255 * 4096 per lane < 2^32); the lanes of
+/// each channel are then added up in u64. Integer sums: exact in any order.
 struct ChannelTotals<'a>(&'a [u8]);
+
+/// Pixels a ChannelTotals lane group covers at a time.
+const LANES: usize = 16;
 
 impl simd::Kernel for ChannelTotals<'_> {
     type Output = [u64; 3];
     #[inline(always)]
     fn run(self) -> [u64; 3] {
-        let raw = self.0;
         let mut total = [0u64; 3];
-        for block in raw.chunks(4 << 16) {
-            let mut acc = [0u32; 16];
-            let (quads, rest) = block.as_chunks::<16>();
-            for quad in quads {
-                for (s, &v) in acc.iter_mut().zip(quad) {
-                    *s += u32::from(v);
+        for block in self.0.chunks(4 << 16) {
+            let mut acc = [[0u32; LANES]; 3];
+            let (pixels, _) = block.as_chunks::<4>();
+            let (groups, rest) = pixels.as_chunks::<LANES>();
+            for group in groups {
+                for (i, px) in group.iter().enumerate() {
+                    let w = u32::from_le_bytes(*px);
+                    for (c, lanes) in acc.iter_mut().enumerate() {
+                        lanes[i] += (w >> (8 * c)) & 0xff;
+                    }
                 }
             }
-            for (i, &v) in rest.iter().enumerate() {
-                acc[i] += u32::from(v);
+            for (i, px) in rest.iter().enumerate() {
+                for (c, lanes) in acc.iter_mut().enumerate() {
+                    lanes[i] += u32::from(px[c]);
+                }
             }
-            for (c, t) in total.iter_mut().enumerate() {
-                *t += (0..4).map(|q| u64::from(acc[4 * q + c])).sum::<u64>();
+            for (t, lanes) in total.iter_mut().zip(&acc) {
+                *t += lanes.iter().map(|&v| u64::from(v)).sum::<u64>();
             }
         }
         total
