@@ -86,32 +86,33 @@ pub fn drawn_either_grown(
     let threads = super::ssim::threads(width, height).min(height);
     let bands = |len: usize| (0..threads).map(move |t| t * len / threads..(t + 1) * len / threads);
     let path = crate::simd::path();
-    // Rows first: drawn in either image, then OR-ed over `radius` left and right.
-    let mut rows = vec![false; width * height];
-    let row_pass = |first: usize, band: &mut [bool]| {
-        let pass = RowPass {
-            a: a.as_raw(),
-            b: b.as_raw(),
-            width,
-            background,
-            levels,
-            radius,
-            first,
-            band,
-        };
-        crate::simd::run_on(path, pass);
-    };
-    // Then columns: each row ORs the rows within `radius` above and below it.
+    // One thread per band does both passes, so that the bands meet once: rows first (drawn
+    // in either image, then OR-ed over `radius` left and right) for the band and the
+    // `radius` rows beyond it on each side, then columns (each row ORs the rows within
+    // `radius` above and below it).
     let mut out = vec![false; width * height];
-    in_bands(&mut rows, width, bands(height), &row_pass);
-    let rows = &rows;
     in_bands(
         &mut out,
         width,
         bands(height),
         &|first: usize, band: &mut [bool]| {
+            let from = first.saturating_sub(radius);
+            let to = (first + band.len() / width + radius).min(height);
+            let mut rows = vec![false; (to - from) * width];
+            let pass = RowPass {
+                a: a.as_raw(),
+                b: b.as_raw(),
+                width,
+                background,
+                levels,
+                radius,
+                first: from,
+                band: &mut rows,
+            };
+            crate::simd::run_on(path, pass);
             let pass = ColumnPass {
-                rows,
+                rows: &rows,
+                from,
                 width,
                 height,
                 radius,
@@ -190,9 +191,11 @@ impl Kernel for RowPass<'_> {
 const COLUMNS: usize = 64;
 
 /// The column pass of [`drawn_either_grown`] for the rows of `band` (from row `first`) over
-/// the row pass's `rows`, at the best vector width ([`crate::simd`]).
+/// the row pass's `rows` (image rows from `from` on), at the best vector width
+/// ([`crate::simd`]).
 struct ColumnPass<'a> {
     rows: &'a [bool],
+    from: usize,
     width: usize,
     height: usize,
     radius: usize,
@@ -206,6 +209,7 @@ impl Kernel for ColumnPass<'_> {
     fn run(self) {
         let ColumnPass {
             rows,
+            from,
             width,
             height,
             radius,
@@ -215,7 +219,7 @@ impl Kernel for ColumnPass<'_> {
         for (i, dst) in band.chunks_exact_mut(width).enumerate() {
             let y = first + i;
             let (top, bottom) = (y.saturating_sub(radius), (y + radius).min(height - 1));
-            let sources = &rows[top * width..(bottom + 1) * width];
+            let sources = &rows[(top - from) * width..(bottom + 1 - from) * width];
             let (whole, tail) = dst.as_chunks_mut::<COLUMNS>();
             for (k, chunk) in whole.iter_mut().enumerate() {
                 let mut acc = [false; COLUMNS];
