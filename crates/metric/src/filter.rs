@@ -111,16 +111,23 @@ pub(crate) fn row_sums(row: &[f32], mask: Option<&[bool]>) -> (f64, f64) {
     };
     let mask = &mask[..row.len()];
     let (mut total, mut inside) = ([0.0f64; 8], [0.0f64; 8]);
-    let (values, masks) = (row.chunks_exact(8), mask.chunks_exact(8));
+    let ((values, row_tail), (masks, mask_tail)) = (row.as_chunks::<8>(), mask.as_chunks::<8>());
     let (mut tail_total, mut tail_inside) = (0.0f64, 0.0f64);
-    for (&v, &m) in values.remainder().iter().zip(masks.remainder()) {
+    for (&v, &m) in row_tail.iter().zip(mask_tail) {
         tail_total += f64::from(v);
         tail_inside += if m { f64::from(v) } else { 0.0 };
     }
-    for (v, m) in values.zip(masks) {
-        for (((t, s), &v), &m) in total.iter_mut().zip(&mut inside).zip(v).zip(m) {
+    // Fixed-size chunks, one loop per sum, and the masked-out value as a bitwise AND (v's
+    // bits or +0.0's, the same values as `if m { v } else { 0.0 }`), so that the loops
+    // vectorise: with a branch per entry, and both sums in one loop, they stayed scalar.
+    for v in values {
+        for (t, &v) in total.iter_mut().zip(v) {
             *t += f64::from(v);
-            *s += if m { f64::from(v) } else { 0.0 };
+        }
+    }
+    for (v, m) in values.iter().zip(masks) {
+        for ((s, &v), &m) in inside.iter_mut().zip(v).zip(m) {
+            *s += f64::from_bits(f64::from(v).to_bits() & 0u64.wrapping_sub(u64::from(m)));
         }
     }
     (
@@ -133,8 +140,7 @@ pub(crate) fn row_sums(row: &[f32], mask: Option<&[bool]>) -> (f64, f64) {
 #[inline(always)]
 pub(crate) fn fast_sum(row: &[f32]) -> f64 {
     let mut acc = [0.0f64; 8];
-    let chunks = row.chunks_exact(8);
-    let tail = chunks.remainder();
+    let (chunks, tail) = row.as_chunks::<8>();
     for c in chunks {
         for (s, &v) in acc.iter_mut().zip(c) {
             *s += f64::from(v);
