@@ -208,12 +208,19 @@ pub fn check_keeping(
     options: &CheckOptions,
 ) -> anyhow::Result<(GradeReport, Option<Outputs>)> {
     let started = Instant::now();
-    // Fail fast, before a long build, when there is nothing to render on.
-    let instance = headless::gpu::vulkan_instance();
-    if let Err(e) = headless::gpu::select_adapter(&instance, &options.adapter) {
-        bail!("{e}");
+    // Fail fast, before a long build, when there is nothing to render on. Once per adapter
+    // and process: each Vulkan instance loads lavapipe and LLVM again (`check --all`: seven).
+    static FOUND: std::sync::Mutex<Vec<headless::AdapterChoice>> =
+        std::sync::Mutex::new(Vec::new());
+    let found = || FOUND.lock().unwrap_or_else(|p| p.into_inner());
+    if !found().contains(&options.adapter) {
+        let instance = headless::gpu::vulkan_instance();
+        if let Err(e) = headless::gpu::select_adapter(&instance, &options.adapter) {
+            bail!("{e}");
+        }
+        drop(instance);
+        found().push(options.adapter.clone());
     }
-    drop(instance);
     // References are checked up front too: a tampered or missing one is no student's fault.
     let mut expected: Vec<RgbaImage> = exercise
         .scenes
@@ -246,7 +253,10 @@ pub fn check_keeping(
     let mut adapter = None;
     let mut kept = None;
     if let Ok(executable) = &executable {
+        // Exercise 5's CPU reference, computed while the child runs (`simulation.rs`).
+        let mut speculation = crate::simulation::Speculation::start(&scenes);
         let rendered = executable.run(workspace, exercise, &scenes, options)?;
+        speculation.finish(rendered.images.iter().any(|i| i.is_ok()));
         timings.run_ms = rendered.duration.as_millis() as u64;
         adapter = rendered.adapter.clone();
         let out_dir = workspace.kata().join("out").join(executable.label());

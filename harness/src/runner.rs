@@ -96,6 +96,11 @@ pub fn run(
         .env(REQUEST_ENV, &request_path)
         // Mesa's device-select layer prints two harmless warnings without XDG_RUNTIME_DIR.
         .env("NODEVICE_SELECT", "1")
+        // Mesa's shader cache in the run folder: the sandbox keeps the child out of
+        // ~/.cache, and without a cache lavapipe compiles every scene's pipelines with LLVM
+        // again (ex5: ten scenes of the same two shaders and the framework's copy). Per run,
+        // never shared, so no submission can leave code for another to run.
+        .env("MESA_SHADER_CACHE_DIR", work_dir.join("shader-cache"))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());

@@ -3,12 +3,15 @@
 
 use crate::course::{SceneSpec, SimulationMode, SimulationSpec};
 use crate::particles::initial::{seeded, InitialCase};
-use crate::particles::policy::{check_run, Comparison, Policy};
+use crate::particles::policy::{
+    check_run_prepared, prepare_references, Comparison, Policy, Reference,
+};
 use crate::particles::stepper::Simulation;
 use crate::report::{CheckResult, Diagnosis};
 use anyhow::bail;
 use headless::Particle;
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// The initial particles of a scene: `random` (the course's ranges, seeded), or a hard case by
@@ -60,6 +63,91 @@ fn make_initial_state(sim: &SimulationSpec) -> anyhow::Result<Vec<Particle>> {
         );
     }
     Ok(state)
+}
+
+/// References computed while the submission runs, by scene ([`Speculation`]), taken by
+/// [`grade`].
+static PREPARED: Mutex<Vec<(String, Vec<Reference>)>> = Mutex::new(Vec::new());
+
+/// What identifies a scene's references: its name and everything its simulation says.
+fn prepared_key(scene: &SceneSpec, sim: &SimulationSpec) -> String {
+    format!("{} {sim:?}", scene.name)
+}
+
+/// The CPU reference of every particle scene, computed on a thread of the grader while the
+/// child steps the GPU (the child's submits leave a core idle), for a GPU that matches the
+/// unfused variant bit for bit, as lavapipe does. [`grade`] uses an interval's reference only
+/// where its start is the GPU's state bit for bit and computes the others as before
+/// (`particles::policy::check_run_prepared`), so the verdicts do not depend on it.
+pub struct Speculation {
+    thread: Option<std::thread::JoinHandle<()>>,
+    stop: Arc<AtomicBool>,
+    keys: Vec<String>,
+}
+
+impl Speculation {
+    /// Starts the thread for the particle scenes among `scenes` (none: no thread).
+    pub fn start(scenes: &[SceneSpec]) -> Speculation {
+        let jobs: Vec<(String, SimulationSpec)> = scenes
+            .iter()
+            .filter_map(|s| {
+                s.simulation
+                    .as_ref()
+                    .map(|sim| (prepared_key(s, sim), sim.clone()))
+            })
+            .collect();
+        let keys = jobs.iter().map(|(k, _)| k.clone()).collect();
+        let stop = Arc::new(AtomicBool::new(false));
+        let stopped = Arc::clone(&stop);
+        let thread = (!jobs.is_empty()).then(|| {
+            std::thread::spawn(move || {
+                for (key, sim) in jobs {
+                    if stopped.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let (Ok(initial), Ok(reference)) = (
+                        initial_state(&sim),
+                        Simulation::from_names(&sim.effects, &sim.effect_params()),
+                    ) else {
+                        continue;
+                    };
+                    let references = prepare_references(
+                        &reference,
+                        sim.dt,
+                        &initial,
+                        &sim.checkpoints(),
+                        &policy(&sim),
+                    );
+                    let mut prepared = PREPARED.lock().unwrap_or_else(|p| p.into_inner());
+                    prepared.retain(|(k, _)| *k != key);
+                    prepared.push((key, references));
+                }
+            })
+        });
+        Speculation { thread, stop, keys }
+    }
+
+    /// Waits for the thread; with `needed` false (no particle scene rendered) it stops after
+    /// the scene it is on.
+    pub fn finish(&mut self, needed: bool) {
+        if !needed {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+impl Drop for Speculation {
+    /// What grading did not take goes: the references of a large scene are tens of MB.
+    fn drop(&mut self) {
+        self.finish(false);
+        PREPARED
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .retain(|(k, _)| !self.keys.contains(k));
+    }
 }
 
 /// The comparison policy a scene asks for.
@@ -121,7 +209,22 @@ pub fn grade(
     }
     let borrowed: Vec<(u32, &[Particle])> =
         states.iter().map(|(s, p)| (*s, p.as_slice())).collect();
-    let verdict = check_run(&reference, sim.dt, &initial, &borrowed, &policy(sim));
+    let key = prepared_key(scene, sim);
+    let prepared = {
+        let mut all = PREPARED.lock().unwrap_or_else(|p| p.into_inner());
+        all.iter()
+            .position(|(k, _)| *k == key)
+            .map(|i| all.swap_remove(i).1)
+            .unwrap_or_default()
+    };
+    let verdict = check_run_prepared(
+        &reference,
+        sim.dt,
+        &initial,
+        &borrowed,
+        &policy(sim),
+        prepared,
+    );
     let intervals = verdict.comparisons.len();
     let check = check.metric("intervals", intervals as f64).metric(
         "largest_error",

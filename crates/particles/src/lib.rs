@@ -97,7 +97,10 @@ pub use arith::Variant;
 pub use causes::Cause;
 pub use effects::{EffectError, EffectName, EffectSet};
 pub use initial::HardCase;
-pub use policy::{check_run, compare, Comparison, Mode, Policy, Reference, RunVerdict};
+pub use policy::{
+    check_run, check_run_prepared, compare, prepare_references, Comparison, Mode, Policy,
+    Reference, RunVerdict,
+};
 pub use stepper::Simulation;
 
 #[cfg(test)]

@@ -820,20 +820,82 @@ pub fn check_run(
     checkpoints: &[(u32, &[Particle])],
     policy: &Policy,
 ) -> RunVerdict {
+    check_run_prepared(simulation, dt, initial, checkpoints, policy, Vec::new())
+}
+
+/// The references [`check_run`] would compute for a GPU that matches the unfused variant
+/// bit for bit (lavapipe does), computed before the GPU's checkpoints exist: in lockstep mode
+/// each interval starts from the previous one's unfused result, at the end of a run one
+/// reference runs from the initial state to the last checkpoint. The grader computes them
+/// while the submission runs, and [`check_run_prepared`] uses each only where its start is
+/// the GPU's state bit for bit, so the verdict is [`check_run`]'s whatever the GPU did.
+pub fn prepare_references(
+    simulation: &Simulation,
+    dt: f32,
+    initial: &[Particle],
+    checkpoint_steps: &[u32],
+    policy: &Policy,
+) -> Vec<Reference> {
+    match policy.mode {
+        Mode::Lockstep { .. } => {
+            let mut references: Vec<Reference> = Vec::new();
+            let mut from = 0u32;
+            for &step in checkpoint_steps {
+                let start = references.last().map_or(initial, Reference::expected);
+                let steps = step.saturating_sub(from);
+                let reference = Reference::compute(simulation, start, dt, from, steps, policy);
+                references.push(reference);
+                from = step;
+            }
+            references
+        }
+        Mode::EndOfRun => checkpoint_steps
+            .last()
+            .map(|&step| vec![Reference::compute(simulation, initial, dt, 0, step, policy)])
+            .unwrap_or_default(),
+    }
+}
+
+/// [`check_run`], taking an interval's reference from `prepared` (made by
+/// [`prepare_references`] with the same simulation and policy) where one has the same `dt`,
+/// steps and a start equal bit for bit to the interval's: [`Reference::compute`] is a
+/// function of those, so the verdict is the one [`check_run`] gives.
+pub fn check_run_prepared(
+    simulation: &Simulation,
+    dt: f32,
+    initial: &[Particle],
+    checkpoints: &[(u32, &[Particle])],
+    policy: &Policy,
+    mut prepared: Vec<Reference>,
+) -> RunVerdict {
+    let same_simulation = format!("{simulation:?}");
+    let mut reference = |start: &[Particle], from: u32, steps: u32| {
+        let found = prepared.iter().position(|r| {
+            r.from_step == from
+                && r.steps == steps
+                && r.dt.to_bits() == dt.to_bits()
+                && same_bits(&r.start, start)
+                && format!("{:?}", r.simulation) == same_simulation
+        });
+        match found {
+            Some(i) => prepared.swap_remove(i),
+            None => Reference::compute(simulation, start, dt, from, steps, policy),
+        }
+    };
     let mut comparisons = Vec::new();
     match policy.mode {
         Mode::Lockstep { .. } => {
             let (mut from, mut start) = (0u32, initial);
             for &(step, state) in checkpoints {
                 let steps = step.saturating_sub(from);
-                let reference = Reference::compute(simulation, start, dt, from, steps, policy);
+                let reference = reference(start, from, steps);
                 comparisons.push(compare(&reference, state, policy));
                 (from, start) = (step, state);
             }
         }
         Mode::EndOfRun => {
             if let Some(&(step, state)) = checkpoints.last() {
-                let reference = Reference::compute(simulation, initial, dt, 0, step, policy);
+                let reference = reference(initial, 0, step);
                 comparisons.push(compare(&reference, state, policy));
             }
         }
@@ -843,6 +905,14 @@ pub fn check_run(
         comparisons,
         passed,
     }
+}
+
+/// Whether two states hold the same bits (NaNs included, and 0.0 is not -0.0).
+fn same_bits(a: &[Particle], b: &[Particle]) -> bool {
+    let bits = |p: &Particle| {
+        [p.position[0], p.position[1], p.velocity[0], p.velocity[1]].map(f32::to_bits)
+    };
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x) == bits(y))
 }
 
 /// Whether an effect set is chaotic (the attractor without drag): end-of-run comparisons of

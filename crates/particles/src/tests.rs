@@ -5,7 +5,9 @@ use super::arith::Variant;
 use super::causes::Cause;
 use super::effects::{EffectName, EffectSet};
 use super::initial::{seeded, HardCase};
-use super::policy::{check_run, compare, Comparison, Mode, Policy, Reference};
+use super::policy::{
+    check_run, check_run_prepared, compare, prepare_references, Comparison, Mode, Policy, Reference,
+};
 use super::stability::{spread, SURVEY_DT, SURVEY_EFFECTS};
 use super::stepper::Simulation;
 use kata_protocol::{Effects, Particle};
@@ -471,4 +473,42 @@ fn chaotic_sets_are_checked_by_statistics_at_the_end_of_long_runs() {
     let bad = check_run(&sim, SURVEY_DT, &initial, &[(1_000, &wrong)], &policy);
     assert!(!bad.passed);
     assert!(!bad.comparisons[0].statistics.is_empty());
+}
+
+#[test]
+fn prepared_references_give_the_verdict_of_computed_ones_whatever_the_gpu_did() {
+    // The grader computes the references for a GPU that matches unfused while the submission
+    // runs; a GPU that fuses, or is wrong after some step, starts later intervals elsewhere,
+    // and those are computed from its own state as before. Either way the verdict is equal.
+    let sim = Simulation::new(EffectSet::COURSE, &Effects::default());
+    let initial = seeded(2_000, 11);
+    let lockstep = Policy::lockstep(25);
+    let end = Policy::end_of_run();
+    for (variant, broken_after) in [
+        (Variant::Unfused, None),
+        (Variant::Fused, None),
+        (Variant::Unfused, Some(50)),
+    ] {
+        let mut gpu = initial.clone();
+        let mut states = Vec::new();
+        let mut done = 0;
+        for at in [1, 25, 50, 75, 100] {
+            sim.run_variant(variant, &mut gpu, SURVEY_DT, at - done);
+            done = at;
+            if broken_after.is_some_and(|b| at >= b) {
+                gpu[7].position[0] = 5.0;
+            }
+            states.push((at, gpu.clone()));
+        }
+        let read: Vec<(u32, &[Particle])> =
+            states.iter().map(|(s, p)| (*s, p.as_slice())).collect();
+        let steps: Vec<u32> = read.iter().map(|(s, _)| *s).collect();
+        for policy in [lockstep, end] {
+            let prepared = prepare_references(&sim, SURVEY_DT, &initial, &steps, &policy);
+            let with = check_run_prepared(&sim, SURVEY_DT, &initial, &read, &policy, prepared);
+            let without = check_run(&sim, SURVEY_DT, &initial, &read, &policy);
+            assert_eq!(with, without, "{variant:?} broken after {broken_after:?}");
+            assert_eq!(with.passed, broken_after.is_none());
+        }
+    }
 }

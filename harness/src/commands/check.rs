@@ -73,7 +73,7 @@ fn check_all(
     let references = References::open(&workspace.reference())?;
     let mut reports = Vec::new();
     let mut shown = Vec::new();
-    for id in exercises {
+    let grade_one = |id: &String| -> anyhow::Result<_> {
         let exercise = course.exercise(id)?;
         let dir = match source {
             Source::Exercise => workspace.exercises().join(id),
@@ -89,6 +89,33 @@ fn check_all(
             let report = grade::check(&workspace, exercise, &submission, &references, options)?;
             (report, None)
         };
+        Ok((exercise, submission, content, report, outputs))
+    };
+    // Two exercises at a time where there are two cores (each grades in its own run folder,
+    // as a batch's workers do): one's child waits on its GPU submits while the other's runs or
+    // compares. Reports, progress and pages still come in course order.
+    let jobs = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(2);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(id) = exercises.get(i) else { break };
+                let result = grade_one(id);
+                done.lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .push((i, result));
+            });
+        }
+    });
+    let mut graded = done.into_inner().unwrap_or_else(|p| p.into_inner());
+    graded.sort_by_key(|(i, _)| *i);
+    for (_, result) in graded {
+        let (exercise, submission, content, report, outputs) = result?;
         if matches!(source, Source::Exercise) {
             Progress::record(&workspace.kata(), &report, content);
         }

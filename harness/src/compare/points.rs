@@ -36,7 +36,7 @@ fn pixel(p: &Particle, width: u32, height: u32) -> Option<(u32, u32)> {
 /// cover more of the free pixels than the clear colour does. When every free pixel is the ink,
 /// the image is one colour and that is the background; when particles cover every pixel
 /// (1,000,003 of them on 256x256), the course's clear colour, black.
-fn background(image: &RgbaImage, occupied: &[bool], graded: &[(u32, u32)]) -> [u8; 3] {
+fn background(image: &RgbaImage, occupied: &[bool], per_pixel: &[usize]) -> [u8; 3] {
     let colour = |p: &image::Rgba<u8>| [p[0], p[1], p[2]];
     let most = |counts: HashMap<[u8; 3], usize>, not: Option<[u8; 3]>| {
         counts
@@ -46,8 +46,10 @@ fn background(image: &RgbaImage, occupied: &[bool], graded: &[(u32, u32)]) -> [u
             .map(|(c, _)| c)
     };
     let mut inks: HashMap<[u8; 3], usize> = HashMap::new();
-    for &(x, y) in graded {
-        *inks.entry(colour(image.get_pixel(x, y))).or_default() += 1;
+    for (p, &n) in image.pixels().zip(per_pixel) {
+        if n > 0 {
+            *inks.entry(colour(p)).or_default() += n;
+        }
     }
     let ink = most(inks, None);
     let mut counts: HashMap<[u8; 3], usize> = HashMap::new();
@@ -124,7 +126,12 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
             }
         }
     }
-    let bg = background(image, &occupied, &graded);
+    // Graded particles per pixel: a million of them share 65,536 pixels.
+    let mut per_pixel = vec![0usize; (w * h) as usize];
+    for &(x, y) in &graded {
+        per_pixel[(y * w + x) as usize] += 1;
+    }
+    let bg = background(image, &occupied, &per_pixel);
     let drawn = |x: u32, y: u32| {
         let p = image.get_pixel(x, y);
         [p[0], p[1], p[2]] != bg
@@ -133,7 +140,12 @@ pub fn grade(check: CheckResult, image: &RgbaImage, particles: &[Particle]) -> C
         (x.saturating_sub(1)..=(x + 1).min(w - 1))
             .any(|nx| (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| drawn(nx, ny)))
     };
-    let shown = graded.iter().filter(|&&(x, y)| near_drawn(x, y)).count();
+    let shown: usize = per_pixel
+        .iter()
+        .enumerate()
+        .filter(|&(i, &n)| n > 0 && near_drawn(i as u32 % w, i as u32 / w))
+        .map(|(_, &n)| n)
+        .sum();
     let lit: Vec<(u32, u32)> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
         .filter(|&(x, y)| drawn(x, y))
