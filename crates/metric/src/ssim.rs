@@ -8,8 +8,9 @@
 //! convolution over the (w-10)x(h-10) interior gives the same mean without any padding.
 //!
 //! Implementation: four moment maps, a, b, a*a + b*b and (a-b)^2, are filtered separably:
-//! an 11-tap horizontal pass per input row into a 12-row ring buffer, then an 11-tap vertical
-//! pass that produces two output rows at a time (they share 10 of their 12 input rows). Those
+//! an 11-tap horizontal pass per input row into a 14-row ring buffer, then an 11-tap vertical
+//! pass that produces four output rows at a time (they share 10 of their 14 input rows), in
+//! chunks of 64 columns that go straight on to the SSIM formula (`filter.rs`). Those
 //! four maps carry everything SSIM needs, one fewer than skimage's five (see below). All
 //! filtering is f32 over contiguous rows (so it auto-vectorises) with no allocation per pixel;
 //! only the sums for the mean are f64.
@@ -403,22 +404,48 @@ fn in_order(rows: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) -> f6
     rows.into_iter().fold(0.0, |total, s| total + *s.borrow())
 }
 
-/// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
-/// lanes (which vectorises and cannot overflow: 255 * 65536 < 2^32), then added up in u64.
+/// Per-channel sums (R, G, B) of an RGBA8 buffer, at the best vector width ([`simd`]).
 fn channel_sums(raw: &[u8]) -> [u64; 3] {
-    let mut total = [0u64; 3];
-    for block in raw.chunks(4 << 16) {
-        let mut acc = [0u32; 4];
-        for px in block.chunks_exact(4) {
-            for (s, &v) in acc.iter_mut().zip(px) {
-                *s += u32::from(v);
+    simd::run(ChannelTotals(raw))
+}
+
+/// Per-channel sums (R, G, B) of an RGBA8 buffer. Blocks of 65536 pixels are summed in u32
+/// lanes, 16 pixels at a time (each read as one little-endian u32 word, its channels masked
+/// out), which vectorises and cannot overflow (255 * 4096 per lane < 2^32); the lanes of
+/// each channel are then added up in u64. Integer sums: exact in any order.
+struct ChannelTotals<'a>(&'a [u8]);
+
+/// Pixels a ChannelTotals lane group covers at a time.
+const LANES: usize = 16;
+
+impl simd::Kernel for ChannelTotals<'_> {
+    type Output = [u64; 3];
+    #[inline(always)]
+    fn run(self) -> [u64; 3] {
+        let mut total = [0u64; 3];
+        for block in self.0.chunks(4 << 16) {
+            let mut acc = [[0u32; LANES]; 3];
+            let (pixels, _) = block.as_chunks::<4>();
+            let (groups, rest) = pixels.as_chunks::<LANES>();
+            for group in groups {
+                for (i, px) in group.iter().enumerate() {
+                    let w = u32::from_le_bytes(*px);
+                    for (c, lanes) in acc.iter_mut().enumerate() {
+                        lanes[i] += (w >> (8 * c)) & 0xff;
+                    }
+                }
+            }
+            for (i, px) in rest.iter().enumerate() {
+                for (c, lanes) in acc.iter_mut().enumerate() {
+                    lanes[i] += u32::from(px[c]);
+                }
+            }
+            for (t, lanes) in total.iter_mut().zip(&acc) {
+                *t += lanes.iter().map(|&v| u64::from(v)).sum::<u64>();
             }
         }
-        for (t, &s) in total.iter_mut().zip(&acc) {
-            *t += u64::from(s);
-        }
+        total
     }
-    total
 }
 
 fn check_plane(a: &[f32], b: &[f32], width: usize, height: usize) -> Result<(), SsimError> {
@@ -626,7 +653,7 @@ mod tests {
 
     /// The textbook definition, straight from the paper in f64: a full 2-D 11x11 window per
     /// output pixel, covariance as E[ab] - E[a]E[b]. Slow, but independent of the separable,
-    /// ring-buffered, paired-row and var(a - b) machinery above.
+    /// ring-buffered, grouped-row, chunked and var(a - b) machinery above.
     fn naive_map(a: &[f32], b: &[f32], width: usize, height: usize) -> Vec<f64> {
         let g: Vec<f64> = (0..WIN)
             .map(|i| (-((i as f64 - 5.0).powi(2)) / (2.0 * SIGMA * SIGMA)).exp())
@@ -662,7 +689,8 @@ mod tests {
     #[test]
     fn matches_naive_definition() {
         let mut rng = Rng(31337);
-        // Odd and even output heights exercise both the paired and the single-row path.
+        // Map heights 1, 2, 14 and 11 exercise groups of 4 and the last 1, 2 and 3 rows; map
+        // widths 1, 2, 9 and 23, a last chunk that reaches past the row.
         for (w, h) in [(11, 11), (12, 12), (19, 24), (33, 21)] {
             let a = noise_plane(&mut rng, w * h);
             let b: Vec<f32> = a
