@@ -1,6 +1,7 @@
 //! The course is data read at run time: an exercise of an existing kind is added with its own
 //! files only (a course file, a stub, a solution), no Rust and no rebuild of the harness. A
-//! scratch course gets an `ex8` of Exercise 2's kind (`new_exercise/ex8.toml`; its solution is
+//! scratch course gets an `ex99` (an id no real course is likely to hold; the test checks that
+//! it is free before it writes anything) of Exercise 2's kind (`new_exercise/ex99.toml`; its solution is
 //! ex2's with other vertex colours), and this harness binary blesses it and grades its solution
 //! and a wrong submission there, through `KATA_WORKSPACE`.
 
@@ -43,7 +44,14 @@ pub fn scratch_course(name: &str) -> PathBuf {
 
 /// Copies an exercise folder (`src/` and its shaders) from `from` to `to`, replacing text in
 /// its files; every `find` must be there, so a changed ex2 cannot silently stop the test.
+/// `to` must not exist yet: the scratch course's `exercises/` and `solutions/` hold links into
+/// the real workspace, and a write through one of them would overwrite an instructor's files.
 fn derive(from: &Path, to: &Path, edits: &[(&str, &str, &str)]) {
+    assert!(
+        std::fs::symlink_metadata(to).is_err(),
+        "{} exists (a link into the real workspace?): refusing to write there",
+        to.display()
+    );
     std::fs::create_dir_all(to).unwrap();
     copy_tree(from, to);
     for (file, find, replace) in edits {
@@ -54,20 +62,20 @@ fn derive(from: &Path, to: &Path, edits: &[(&str, &str, &str)]) {
     }
 }
 
-/// Exercise 8's solution: Exercise 2's triangle in red, yellow and blue (yellow and blue, so
+/// Exercise 99's solution: Exercise 2's triangle in red, yellow and blue (yellow and blue, so
 /// that exchanging the bottom colours is no channel permutation of the image).
-const EX8_COLOURS: &[(&str, &str, &str)] = &[
+const EX99_COLOURS: &[(&str, &str, &str)] = &[
     (
         "src/main.rs",
         "color: [0.0, 1.0, 0.0] }, // bottom-left — green",
         "color: [1.0, 1.0, 0.0] }, // bottom-left — yellow",
     ),
-    ("src/main.rs", "check ex2", "check ex8"),
+    ("src/main.rs", "check ex2", "check ex99"),
 ];
 
 /// A wrong submission: the gradient reversed left to right (the bottom corners' colours
 /// exchanged), which Exercise 2's course file would answer with a hint about `VERTICES`.
-const EX8_REVERSED: &[(&str, &str, &str)] = &[
+const EX99_REVERSED: &[(&str, &str, &str)] = &[
     (
         "src/main.rs",
         "[1.0, 1.0, 0.0] }, // bottom-left",
@@ -85,26 +93,35 @@ fn a_new_exercise_needs_only_its_own_files() {
     let started = std::time::Instant::now();
     let workspace = scratch_course("new-exercise");
     let real = root();
+    // The real course must not hold the scratch exercise: its folders would be linked into the
+    // scratch course, and `derive` would refuse them.
+    assert!(
+        harness::course::Course::load()
+            .unwrap()
+            .exercise("ex99")
+            .is_err(),
+        "the real course has an ex99: give this test's exercise another id"
+    );
     std::fs::copy(
-        real.join("tests/course/new_exercise/ex8.toml"),
-        workspace.join("harness/course/ex8.toml"),
+        real.join("tests/course/new_exercise/ex99.toml"),
+        workspace.join("harness/course/ex99.toml"),
     )
     .unwrap();
-    let solution = workspace.join("solutions/ex8");
-    derive(&real.join("solutions/ex2"), &solution, EX8_COLOURS);
+    let solution = workspace.join("solutions/ex99");
+    derive(&real.join("solutions/ex2"), &solution, EX99_COLOURS);
     derive(
         &real.join("exercises/ex2"),
-        &workspace.join("exercises/ex8"),
+        &workspace.join("exercises/ex99"),
         &[
-            ("src/main.rs", "ex2", "ex8"),
-            ("shader.wgsl", "TODO(ex2)", "TODO(ex8)"),
+            ("src/main.rs", "ex2", "ex99"),
+            ("shader.wgsl", "TODO(ex2)", "TODO(ex99)"),
         ],
     );
     let wrong = workspace.join("submissions/reversed");
-    derive(&solution, &wrong, EX8_REVERSED);
+    derive(&solution, &wrong, EX99_REVERSED);
     let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
 
-    // The course is the scratch one: ex8 is listed, and the real course does not have it.
+    // The course is the scratch one: ex99 is listed, and the real course does not have it.
     let list = harness_with_env(&["list"], &env);
     assert!(
         list.stdout()
@@ -112,34 +129,30 @@ fn a_new_exercise_needs_only_its_own_files() {
         "{}",
         list.explain()
     );
-    assert!(harness::course::Course::load()
-        .unwrap()
-        .exercise("ex8")
-        .is_err());
 
-    let bless = harness_with_env(&["bless", "ex8", "--yes", "-q"], &env);
+    let bless = harness_with_env(&["bless", "ex99", "--yes", "-q"], &env);
     assert_eq!(bless.code(), 0, "{}", bless.explain());
     let out = bless.stdout();
-    assert!(out.contains("reference/ex8/triangle.png  new"), "{out}");
+    assert!(out.contains("reference/ex99/triangle.png  new"), "{out}");
     assert!(
-        out.contains("margin of ex8/triangle (pass mark 0.95)"),
+        out.contains("margin of ex99/triangle (pass mark 0.95)"),
         "{out}"
     );
-    assert!(workspace.join("reference/ex8/triangle.png").is_file());
+    assert!(workspace.join("reference/ex99/triangle.png").is_file());
 
     let passed = harness_with_env(
-        &["check", "ex8", "--solution", "--format", "json", "-q"],
+        &["check", "ex99", "--solution", "--format", "json", "-q"],
         &env,
     );
     assert_eq!(passed.code(), 0, "{}", passed.explain());
     let report = passed.json();
     assert_eq!(report["passed"], true, "{}", passed.explain());
-    assert_eq!(report["exercise"], "ex8");
+    assert_eq!(report["exercise"], "ex99");
 
     let failed = harness_with_env(
         &[
             "check",
-            "ex8",
+            "ex99",
             "--submission",
             wrong.to_str().unwrap(),
             "--format",
