@@ -195,6 +195,7 @@ diagnoses! {
     TextureUsageMissing = "texture_usage_missing", WGPU_ERROR, "a texture lacks a usage its use needs";
     VertexBufferNotSet = "vertex_buffer_not_set", WGPU_ERROR, "a vertex buffer slot the pipeline reads was not set before the draw";
     DrawBeyondVertexBuffer = "draw_beyond_vertex_buffer", WGPU_ERROR, "the draw asks for more vertices than the vertex buffer holds";
+    DrawBeyondIndexBuffer = "draw_beyond_index_buffer", WGPU_ERROR, "draw_indexed reads more indices than the bound index buffer holds (none bound: 0)";
     BytesPerRowAlignment = "bytes_per_row_alignment", WGPU_ERROR, "a texture copy's bytes_per_row is not a multiple of 256";
     BytesPerRowTooSmall = "bytes_per_row_too_small", WGPU_ERROR, "a texture copy's bytes_per_row is smaller than one row";
     CopyOverrun = "copy_overrun", WGPU_ERROR, "a copy reads or writes past the end of a buffer or texture";

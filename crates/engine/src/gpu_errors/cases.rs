@@ -414,6 +414,18 @@ pub const CASES: &[Case] = &[
         },
     },
     Case {
+        name: "draw_beyond_index_buffer",
+        make: |gpu| {
+            let p = pipeline(gpu, PipelineParts::default());
+            let vb = vertex_buffer(gpu, 4);
+            pass(gpu, |pass| {
+                pass.set_pipeline(&p);
+                pass.set_vertex_buffer(0, vb.slice(..));
+                pass.draw_indexed(0..6, 0, 0..1);
+            });
+        },
+    },
+    Case {
         name: "bytes_per_row_unaligned",
         make: |gpu| {
             let t = target(

@@ -282,6 +282,30 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             vec![format!("Call pass.set_vertex_buffer({slot}, self.vertex_buffer.slice(..)) after set_pipeline and before draw.")],
         ));
     }
+    // wgpu says "Index N extends beyond limit M" for draw_indexed, with M = 0 when no index
+    // buffer is bound, and "Vertex N extends beyond limit M" for draw: two mistakes, two texts.
+    // The hints name no exercise's code (an exercise's vertex array may be called anything).
+    if let Some(line) = p
+        .line("extends beyond limit")
+        .filter(|l| l.trim_start().starts_with("Index "))
+    {
+        let index = number_after(line, "Index").unwrap_or(0);
+        let limit = number_after(line, "limit").unwrap_or(0);
+        let message = if limit == 0 {
+            format!("draw_indexed reads {index} indices, but no index buffer is bound")
+        } else {
+            format!(
+                "draw_indexed reads {index} indices, but the index buffer bound holds only {limit}"
+            )
+        };
+        return Some((
+            Diagnosis::DrawBeyondIndexBuffer,
+            message,
+            vec![
+                "Bind the indices before the draw: pass.set_index_buffer(buffer.slice(..), wgpu::IndexFormat::Uint16) (Uint32 for u32 indices), and draw_indexed(0..n, 0, 0..1) with n the number of indices written into it.".into(),
+            ],
+        ));
+    }
     if let Some(line) = p.line("extends beyond limit") {
         let vertex = number_after(line, "Vertex").unwrap_or(0);
         let limit = number_after(line, "limit").unwrap_or(0);
@@ -289,7 +313,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             Diagnosis::DrawBeyondVertexBuffer,
             format!("The draw asks for {vertex} vertices, but the vertex buffer holds only {limit}"),
             vec![
-                "Draw as many vertices as VERTICES has: pass.draw(0..VERTICES.len() as u32, 0..1).".into(),
+                "Draw as many vertices as the vertex buffer holds: pass.draw(0..n, 0..1) with n the length of the vertex array written into it; with an index buffer, draw_indexed(0..number_of_indices, 0, 0..1).".into(),
                 "Check the array_stride too: a stride larger than the Vertex struct leaves fewer vertices in the buffer.".into(),
             ],
         ));
