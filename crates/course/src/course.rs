@@ -143,7 +143,9 @@ pub struct ExerciseSpec {
     /// The graded situations.
     #[serde(rename = "scene")]
     pub scenes: Vec<SceneSpec>,
-    /// How hidden variants are derived from `--hidden-seed` (see the engine's `hidden` module).
+    /// How hidden variants are derived from `--hidden-seed` (see the engine's `hidden` module);
+    /// without an `[exercise.hidden]` table, none are.
+    #[serde(default)]
     pub hidden: HiddenSpec,
 }
 
@@ -231,7 +233,7 @@ impl ExerciseSpec {
 
 /// The rules for an exercise's hidden variants: scenes the student never sees, derived from a
 /// seed, graded against the solution rendered on the fly.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HiddenSpec {
     /// How many hidden scenes a seed derives.
@@ -588,6 +590,13 @@ impl Course {
                     hintable.join(", ")
                 );
             }
+            if ex.hidden.count > 0 && ex.hidden.sizes.is_empty() {
+                bail!(
+                    "harness/course/{}.toml: [exercise.hidden] asks for {} hidden scenes but                      lists no sizes to draw them from: add sizes = [[W, H], ...]",
+                    ex.id,
+                    ex.hidden.count
+                );
+            }
             for &(w, h) in &ex.hidden.sizes {
                 if w == 0 || h == 0 || w % 64 != 0 {
                     bail!("course.toml: {}: hidden size {w}x{h}: width must be a non-zero multiple of 64", ex.id);
@@ -725,6 +734,25 @@ mod tests {
         ] {
             assert!(e.contains(says), "{says:?} not in:\n{e}");
         }
+    }
+
+    #[test]
+    fn a_course_file_without_hidden_rules_has_no_hidden_scenes() {
+        // An instructor's first course file need not know about hidden variants (the trial of
+        // 2026-12-16: a missing `[exercise.hidden]` refused every command).
+        let (_, body) = EXERCISE_FILES
+            .iter()
+            .find(|(name, _)| *name == "ex2.toml")
+            .expect("ex2.toml is compiled in");
+        let start = body
+            .find("[exercise.hidden]")
+            .expect("ex2 has hidden rules");
+        let end = start + body[start..].find("\n\n").expect("a blank line after them");
+        let without = format!("{}{}", &body[..start], &body[end..]);
+        assert!(!without.contains("[exercise.hidden]"));
+        let file = parse_exercise_file("ex2.toml", &without).unwrap();
+        assert_eq!(file.exercise[0].hidden.count, 0);
+        assert!(file.exercise[0].hidden.sizes.is_empty());
     }
 
     #[test]
