@@ -196,3 +196,39 @@ fn no_vulkan_adapter_names_the_package_to_install() {
         }
     }
 }
+
+#[test]
+fn the_course_file_guide_lists_the_hintable_codes_and_every_field() {
+    // docs/course-file.md is what an instructor writes a course file from: its list of the
+    // codes `diagnosis_hints` accepts is the grader's own, and every field it names is one the
+    // course files may hold (a misspelt field is refused at load, so a wrong guide would
+    // send an instructor into that error).
+    let guide =
+        std::fs::read_to_string(crate::support::root().join("docs/course-file.md")).unwrap();
+    let section = guide
+        .split("## Diagnosis codes a `diagnosis_hints` entry may name")
+        .nth(1)
+        .expect("the guide's section on diagnosis codes")
+        .split("What each means")
+        .next()
+        .unwrap();
+    let listed: Vec<&str> = section.split('`').skip(1).step_by(2).collect();
+    assert_eq!(
+        listed,
+        harness::compare::hints::HINTABLE.to_vec(),
+        "docs/course-file.md lists other codes than compare/hints.rs's HINTABLE"
+    );
+    // Every field the guide's tables name appears in some course file or in the course model.
+    let model = ["crates/course/src/course.rs"]
+        .map(|p| std::fs::read_to_string(crate::support::root().join(p)).unwrap())
+        .join("\n");
+    for row in guide.lines().filter(|l| l.starts_with("| `")) {
+        for field in row.split('|').nth(1).unwrap().split('`').skip(1).step_by(2) {
+            assert!(
+                model.contains(&format!("pub {field}:"))
+                    || model.contains(&format!("rename = \"{field}\"")),
+                "docs/course-file.md names a field `{field}` that the course model does not have"
+            );
+        }
+    }
+}

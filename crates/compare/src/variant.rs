@@ -33,7 +33,7 @@ pub fn explain(
     let Some(Ok(mine)) = images.get(i) else {
         return check;
     };
-    let min_ssim = scene.min_ssim.unwrap_or(0.95);
+    let min_ssim = scene.pass_mark();
     let twin = scenes.iter().enumerate().find(|&(j, other)| {
         j != i
             && other.variant.as_deref() != Some(variant)

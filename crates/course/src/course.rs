@@ -438,7 +438,25 @@ pub struct SceneSpec {
     pub chained_only: bool,
 }
 
+/// The pass mark of an `ssim` scene that names none.
+pub const DEFAULT_MIN_SSIM: f64 = 0.95;
+
+/// The levels per channel a `colour` scene allows when it names none.
+pub const DEFAULT_TOLERANCE: u8 = 2;
+
 impl SceneSpec {
+    /// The pass mark of an `ssim` scene: its `min_ssim`, else [`DEFAULT_MIN_SSIM`]. Every
+    /// reader of the pass mark (grading, bless's margin, the trade-off report) asks here.
+    pub fn pass_mark(&self) -> f64 {
+        self.min_ssim.unwrap_or(DEFAULT_MIN_SSIM)
+    }
+
+    /// The levels per channel a `colour` scene allows: its `tolerance`, else
+    /// [`DEFAULT_TOLERANCE`].
+    pub fn colour_tolerance(&self) -> u8 {
+        self.tolerance.unwrap_or(DEFAULT_TOLERANCE)
+    }
+
     /// The request the runner receives for this scene.
     pub fn request(&self, format: TargetFormat) -> SceneRequest {
         SceneRequest {

@@ -810,7 +810,7 @@ pub fn grade_scenes(
         let check = plan::scene_image(scene);
         let mut check = match scene.compare {
             CompareMode::Colour => {
-                let tolerance = scene.tolerance.unwrap_or(2);
+                let tolerance = scene.colour_tolerance();
                 colour::grade(
                     check,
                     actual,
@@ -837,7 +837,7 @@ pub fn grade_scenes(
                 let ctx = picture::PictureContext {
                     texture: exercise.diagnoses(DiagnosisFamily::Texture),
                     sdf: exercise.diagnoses(DiagnosisFamily::Sdf),
-                    min_ssim: scene.min_ssim.unwrap_or(0.95),
+                    min_ssim: scene.pass_mark(),
                     variant: scene.variant.as_deref(),
                     animated: exercise.animated,
                     first_scene,
@@ -998,7 +998,7 @@ fn explain_chain(check: CheckResult, scene: &SceneSpec, stages: &[CheckResult]) 
         .find(|m| m.name == "ssim")
         .map(|m| format!("similarity {:.4}", m.value))
         .unwrap_or_else(|| "the similarity".to_string());
-    let needs = scene.min_ssim.unwrap_or(0.95);
+    let needs = scene.pass_mark();
     let failing: Vec<String> = stages
         .iter()
         .filter(|c| !c.passed)
@@ -1102,7 +1102,7 @@ fn grade_stages(
             scene: &framework_scene,
             input: &input,
         };
-        let min_ssim = scene.min_ssim.unwrap_or(0.95);
+        let min_ssim = scene.pass_mark();
         let mut check =
             crate::compare::post::grade(check, pass, &actual, &expected, &inputs, min_ssim);
         if check.passed {

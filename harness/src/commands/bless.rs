@@ -161,13 +161,11 @@ fn preview(
                 let (what, mut diff) = describe(&image, old.as_ref(), same_file, same_entry);
                 println!("reference/{relative}  {what}");
                 // How far simple wrong images fall below the pass mark (commands/margin.rs).
-                if let (CompareMode::Ssim, Some(mark), true) =
-                    (scene.compare, scene.min_ssim, name == scene.name)
-                {
+                if scene.compare == CompareMode::Ssim && name == scene.name {
                     diff.extend(super::margin::preview(
                         &format!("{id}/{name}"),
                         &image,
-                        mark,
+                        scene.pass_mark(),
                     ));
                 }
                 scenes.push(scene_diff(&name, &what, image.clone(), old, diff));

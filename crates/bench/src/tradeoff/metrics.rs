@@ -69,7 +69,7 @@ pub fn measure(samples: &[Sample], repetitions: usize) -> Vec<MetricRow> {
             };
             for ((s, &score), &c) in samples.iter().zip(&scores).zip(&canonical) {
                 row.max_disagreement = row.max_disagreement.max((score - c).abs());
-                let passes = score >= s.scene.min_ssim.unwrap_or(0.95);
+                let passes = score >= s.scene.pass_mark();
                 let right = passes == s.must_pass;
                 if s.must_pass {
                     row.passed.1 += 1;

@@ -100,7 +100,7 @@ pub fn measure(
                         .unwrap_or(f64::NAN);
                     row.metric_ms += t.elapsed().as_secs_f64() * 1e3;
                     images += 1;
-                    let right = (score >= scene.min_ssim.unwrap_or(0.95)) == must_pass;
+                    let right = (score >= scene.pass_mark()) == must_pass;
                     row.right.1 += 1;
                     row.right.0 += usize::from(right);
                     if !right {

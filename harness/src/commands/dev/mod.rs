@@ -234,10 +234,9 @@ fn grading_checks(
                     .findings
                     .extend(grading::judge_stub(exercise, &report));
                 stubs.notes.push(format!(
-                    "{}: {} of {} points, first failure {} ({seconds:.1} s)",
+                    "{}: {} points, first failure {} ({seconds:.1} s)",
                     submission.display,
-                    report.score,
-                    report.max_score,
+                    kata_report::render::text::score_line(&report),
                     report
                         .checks
                         .iter()
@@ -257,8 +256,9 @@ fn grading_checks(
                     .findings
                     .extend(grading::judge_solution(exercise, &report));
                 solutions.notes.push(format!(
-                    "{}: {} of {} points ({seconds:.1} s)",
-                    submission.display, report.score, report.max_score
+                    "{}: {} points ({seconds:.1} s)",
+                    submission.display,
+                    kata_report::render::text::score_line(&report)
                 ));
                 solutions
                     .notes
