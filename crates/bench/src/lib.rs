@@ -24,7 +24,6 @@ use kata_engine::{engine, fixture, grade, reference};
 use kata_metric as metric;
 use kata_particles as particles;
 use std::hint::black_box;
-use std::time::Instant;
 
 /// One measured figure.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -55,19 +54,9 @@ fn sets() -> [EffectSet; 5] {
     ]
 }
 
-/// Seconds for one repetition of `f`, median of `repetitions` (after one warm-up).
-pub(crate) fn median_seconds(repetitions: usize, mut f: impl FnMut()) -> f64 {
-    f();
-    let mut times: Vec<f64> = (0..repetitions)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[repetitions / 2]
-}
+/// Seconds for one call of `f`, the median of `repetitions` (after one warm-up): the metric's
+/// bench's own timer, so every figure of `harness bench` is taken the same way.
+pub(crate) use kata_metric::bench::median_seconds;
 
 fn figure(name: String, value: f64, unit: &str) -> BenchFigure {
     BenchFigure {

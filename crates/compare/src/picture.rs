@@ -61,21 +61,10 @@ pub fn graded_and_whole_ssim(
 }
 
 /// The region [`graded_ssim`] averages over ([`crate::metric::region::graded_region`]), or why
-/// the images cannot be compared (the same refusals as
+/// the images cannot be compared ([`crate::metric::region::comparable`], the refusals of
 /// [`crate::metric::region::graded_and_whole`]).
 fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, SsimError> {
-    if actual.dimensions() != expected.dimensions() {
-        return Err(SsimError::SizeMismatch {
-            a: actual.dimensions(),
-            b: expected.dimensions(),
-        });
-    }
-    // Below one window there is no score; say so before reading the corner (a 0x0 image has
-    // none).
-    let (width, height) = (expected.width() as usize, expected.height() as usize);
-    if width < 11 || height < 11 {
-        return Err(SsimError::TooSmall { width, height });
-    }
+    region::comparable(actual, expected)?;
     Ok(region::graded_region(actual, expected))
 }
 

@@ -36,6 +36,13 @@ pub fn graded_and_whole(
     actual: &RgbaImage,
     expected: &RgbaImage,
 ) -> Result<(ColourSsim, ColourSsim), SsimError> {
+    comparable(actual, expected)?;
+    region_and_whole_ssim(actual, expected, &graded_region(actual, expected))
+}
+
+/// Why two images cannot be graded, if they cannot: sizes that differ, or an image under one
+/// SSIM window. [`graded_region`] may be called once this is `Ok`.
+pub fn comparable(actual: &RgbaImage, expected: &RgbaImage) -> Result<(), SsimError> {
     if actual.dimensions() != expected.dimensions() {
         return Err(SsimError::SizeMismatch {
             a: actual.dimensions(),
@@ -48,7 +55,7 @@ pub fn graded_and_whole(
     if width < 11 || height < 11 {
         return Err(SsimError::TooSmall { width, height });
     }
-    region_and_whole_ssim(actual, expected, &graded_region(actual, expected))
+    Ok(())
 }
 
 /// The region grading averages over: drawn in either image against the background the
