@@ -123,6 +123,23 @@ fn stubs_have_todo_markers_and_the_course_has_hints() {
         let ex = ex.as_str();
         assert!(run.stdout().contains(ex), "{}", run.explain());
     }
+    // The columns line up whatever the course's titles and sections are (ex6's and ex7's
+    // sections are longer than a fixed width once was): each section starts where the others do.
+    let course = harness::course::Course::load().unwrap();
+    let out = run.stdout();
+    let starts: Vec<usize> = course
+        .exercises
+        .iter()
+        .map(|ex| {
+            let line = out
+                .lines()
+                .find(|l| l.starts_with(&format!("{} ", ex.id)))
+                .unwrap_or_else(|| panic!("no line for {}:\n{out}", ex.id));
+            let byte = line.find(&ex.section).expect("the section is shown");
+            line[..byte].chars().count()
+        })
+        .collect();
+    assert!(starts.windows(2).all(|w| w[0] == w[1]), "{starts:?}\n{out}");
 }
 
 #[test]

@@ -87,7 +87,15 @@ pub fn build(
     let target_dir = crate::sandbox::prepare_target(workspace, &stage, &framework)?;
     let binary = target_dir.join("debug").join(&package);
     if !quiet {
-        let first = if binary.exists() {
+        // The long wait is compiling the framework (wgpu and its tree), not the student's
+        // crate: warn of it only when the seeded target holds no compiled wgpu yet.
+        let framework_built = std::fs::read_dir(target_dir.join("debug").join("deps"))
+            .map(|deps| {
+                deps.flatten()
+                    .any(|e| e.file_name().to_string_lossy().starts_with("libwgpu-"))
+            })
+            .unwrap_or(false);
+        let first = if binary.exists() || framework_built {
             ""
         } else {
             " (its first build: up to a minute on a new machine)"

@@ -21,6 +21,17 @@ pub fn run() -> ExitCode {
     let progress = Progress::load(&workspace.kata());
     let style = Style::detect();
     let mut next = None;
+    // Columns as wide as their longest entry: a course's titles and sections are its own.
+    let width = |text: fn(&crate::course::ExerciseSpec) -> &str| {
+        course
+            .exercises
+            .iter()
+            .map(|e| text(e).chars().count())
+            .max()
+            .unwrap_or(0)
+    };
+    let (id_width, title_width, section_width) =
+        (width(|e| &e.id), width(|e| &e.title), width(|e| &e.section));
     for ex in &course.exercises {
         let now = content_hash(&workspace.exercises().join(&ex.id), ex);
         let recorded = progress.exercises.get(&ex.id);
@@ -40,7 +51,7 @@ pub fn run() -> ExitCode {
             next = Some(ex.id.clone());
         }
         println!(
-            "{:<5} {:<44} {:<32} {}",
+            "{:<id_width$}  {:<title_width$}  {:<section_width$}  {}",
             ex.id, ex.title, ex.section, status
         );
     }
