@@ -35,7 +35,8 @@ fn pixel(p: &Particle, width: u32, height: u32) -> Option<(u32, u32)> {
 /// colour most particles' own pixels show): lines or shapes drawn between the particles can
 /// cover more of the free pixels than the clear colour does. When every free pixel is the ink,
 /// the image is one colour and that is the background; when particles cover every pixel
-/// (1,000,003 of them on 256x256), the course's clear colour, black.
+/// (a million of them on 256x256, as ex5's `large` scene once drew), the course's clear colour,
+/// black.
 fn background(image: &RgbaImage, occupied: &[bool], per_pixel: &[usize]) -> [u8; 3] {
     let colour = |p: &image::Rgba<u8>| [p[0], p[1], p[2]];
     let most = |counts: HashMap<[u8; 3], usize>, not: Option<[u8; 3]>| {

@@ -3,12 +3,13 @@
 //! lowers its limits with `setrlimit` and then replaces itself with `EXE` (`exec`), so the
 //! submission starts under them and can never raise them (the hard limits are lowered too).
 //!
-//! Which limit, measured on lavapipe with the ex5 solution (its 1,000,003-particle scene is the
-//! course's largest; ARCHITECTURE.md, "Containment"): under `RLIMIT_DATA` (heap and private
-//! writable mappings) it passes at 256 MiB and fails at 192 MiB; under `RLIMIT_AS` (all address
-//! space, reservations included) it needs 1 GiB and fails at 512 MiB, often as a bare SIGSEGV
-//! inside llvmpipe that nothing on the heap explains. `RLIMIT_DATA` counts what an unbounded
-//! allocation grows and can be checked against `VmData`, so it is the one used.
+//! Which limit, measured on lavapipe with the ex5 solution (when its `large` scene had
+//! 1,000,003 particles, ten times today's; ARCHITECTURE.md, "Containment"): under `RLIMIT_DATA`
+//! (heap and private writable mappings) it passes at 256 MiB and fails at 192 MiB; under
+//! `RLIMIT_AS` (all address space, reservations included) it needs 1 GiB and fails at 512 MiB,
+//! often as a bare SIGSEGV inside llvmpipe that nothing on the heap explains. `RLIMIT_DATA`
+//! counts what an unbounded allocation grows and can be checked against `VmData`, so it is the
+//! one used.
 
 use crate::sandbox::Rules;
 use std::ffi::OsString;
@@ -32,7 +33,8 @@ pub struct Limits {
 /// spare, and a submission that allocates without bound stops at 2 GiB per process (a batch
 /// runs one per core), long before a machine swaps.
 pub const DEFAULT_MEMORY: u64 = 2 << 30;
-/// The largest output the course asks for is ex5's checkpoint of 1,000,003 particles (16 MB).
+/// Set when the largest output the course asked for was ex5's checkpoint of 1,000,003 particles
+/// (16 MB); its `large` scene now has 100,003 (1.6 MB).
 pub const DEFAULT_FILE_SIZE: u64 = 256 << 20;
 
 impl Default for Limits {
