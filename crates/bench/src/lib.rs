@@ -380,6 +380,20 @@ pub fn gpu_particles(
             points: 0.0,
         }),
     };
+    // The adapter names the figures: `particles/gpu-lavapipe/...` here, `gpu-nvidia` on a GPU.
+    let adapter = match &options.adapter {
+        headless::AdapterChoice::Lavapipe => "lavapipe".to_string(),
+        headless::AdapterChoice::Named(part) => part
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '-'
+                }
+            })
+            .collect(),
+    };
     let mut figures = Vec::new();
     for &count in sizes {
         let seconds = |n: u32| -> anyhow::Result<f64> {
@@ -397,14 +411,29 @@ pub fn gpu_particles(
             Ok(median(runs))
         };
         let (short, long) = (seconds(steps)?, seconds(2 * steps)?);
-        let per_step = ((long - short) / steps as f64).max(0.0);
+        // The step time is the difference of two whole runs. On a fast GPU (an H100: about
+        // 0.05 ms a step, mostly the submit) it can be within the runs' noise; then there is
+        // no figure to print, only the advice to time more steps.
+        if long <= short {
+            eprintln!(
+                "bench: {count} particles: {} steps took no longer than {steps} ({:.1} ms \
+                 against {:.1} ms), so a step's time is below what this measures; run with \
+                 --steps {} or more for it",
+                2 * steps,
+                long * 1e3,
+                short * 1e3,
+                steps * 10
+            );
+            continue;
+        }
+        let per_step = (long - short) / steps as f64;
         figures.push(BenchFigure {
-            name: format!("particles/gpu-lavapipe/integrate+bounce/{count}"),
+            name: format!("particles/gpu-{adapter}/integrate+bounce/{count}"),
             value: count as f64 / per_step / 1e6,
             unit: "Msteps/s".into(),
         });
         figures.push(BenchFigure {
-            name: format!("particles/gpu-lavapipe/step-time/{count}"),
+            name: format!("particles/gpu-{adapter}/step-time/{count}"),
             value: per_step * 1e3,
             unit: "ms".into(),
         });

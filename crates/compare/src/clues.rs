@@ -13,13 +13,22 @@ use crate::submission::SourceFile;
 /// A more specific cause for `nothing_drawn`: (code, why, hint).
 type Clue = (Diagnosis, String, String);
 
-/// Refines every `nothing_drawn` check in `checks` with the source's evidence, and says why
+/// Refines every `nothing_drawn` check in `checks` with the source's evidence (a `uniform` one
+/// too where the clip position's w is 0: what a GPU draws for it differs), and says why
 /// a `stray_pixels` check's pixels are lit when the source shows it.
 pub fn refine(checks: &mut [CheckResult], files: &[SourceFile]) {
     if let Some(clue) = find(files) {
+        // What a GPU draws for w = 0 is not defined: lavapipe draws nothing, NVIDIA's driver
+        // fills the whole target with one colour (measured on an H100). The shader's line is
+        // the cause either way; the other clues explain an empty picture only.
+        let symptoms: &[Diagnosis] = if clue.0 == Diagnosis::WZero {
+            &[Diagnosis::NothingDrawn, Diagnosis::Uniform]
+        } else {
+            &[Diagnosis::NothingDrawn]
+        };
         for check in checks
             .iter_mut()
-            .filter(|c| c.diagnosis == Some(Diagnosis::NothingDrawn))
+            .filter(|c| c.diagnosis.as_ref().is_some_and(|d| symptoms.contains(d)))
         {
             check.set_diagnosis(clue.0.clone());
             check.message = format!("{} {}", check.message, clue.1);
@@ -147,7 +156,8 @@ pub fn find(files: &[SourceFile]) -> Option<Clue> {
                 Diagnosis::WZero,
                 format!(
                     "{}:{line} writes the clip position with w = 0.0: the GPU divides x, y and z \
-                     by w, so every vertex is at infinity and nothing is drawn.",
+                     by w, so every vertex is at infinity, and what is drawn then depends on the \
+                     GPU (nothing on some, one colour over the whole target on others).",
                     f.display
                 ),
                 "Write the clip position with w = 1.0.".to_string(),
@@ -385,6 +395,41 @@ cull_mode: Some(wgpu::Face::Back),";
             display: format!("exercises/ex2/{relative}"),
             bytes: text.as_bytes().to_vec(),
         }
+    }
+
+    /// A scene check failed with `code`, as the picture comparator leaves it.
+    fn failed(code: Diagnosis) -> CheckResult {
+        CheckResult::new("scene:triangle", "scene triangle", 10.0)
+            .fail("Differs from the reference.")
+            .diagnose(code)
+    }
+
+    #[test]
+    fn w_zero_explains_an_empty_or_a_uniform_target_and_the_other_clues_only_an_empty_one() {
+        let zero = "    out.clip_position = vec4f(in.position, 0.0);";
+        let fine = "    out.clip_position = vec4f(in.position, 1.0);";
+        // lavapipe draws nothing for w = 0; NVIDIA's driver fills the target with one colour.
+        for symptom in [Diagnosis::NothingDrawn, Diagnosis::Uniform] {
+            let mut checks = [failed(symptom.clone())];
+            refine(
+                &mut checks,
+                &[file("shader.wgsl", zero), file("src/main.rs", RUST)],
+            );
+            assert_eq!(checks[0].diagnosis, Some(Diagnosis::WZero), "{symptom}");
+            assert!(checks[0]
+                .message
+                .contains("shader.wgsl:1 writes the clip position with w = 0.0"));
+            assert_eq!(checks[0].hints, ["Write the clip position with w = 1.0."]);
+        }
+        // A culled triangle cannot fill the target: a uniform one keeps its own diagnosis.
+        let cw = RUST.replace("FrontFace::Ccw", "FrontFace::Cw");
+        let mut checks = [failed(Diagnosis::Uniform), failed(Diagnosis::NothingDrawn)];
+        refine(
+            &mut checks,
+            &[file("shader.wgsl", fine), file("src/main.rs", &cw)],
+        );
+        assert_eq!(checks[0].diagnosis, Some(Diagnosis::Uniform));
+        assert_eq!(checks[1].diagnosis, Some(Diagnosis::Culled));
     }
 
     #[test]

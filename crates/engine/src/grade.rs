@@ -201,16 +201,21 @@ pub fn check_keeping(
     let started = Instant::now();
     // Fail fast, before a long build, when there is nothing to render on. Once per adapter
     // and process: each Vulkan instance loads lavapipe and LLVM again (`check --all`: seven).
+    // The lock is held across the lookup, so that `check --all`'s two workers never make
+    // Vulkan instances at the same time: NVIDIA's driver (H100, 580.178) crashed the harness
+    // with a segmentation fault when they did.
     static FOUND: std::sync::Mutex<Vec<headless::AdapterChoice>> =
         std::sync::Mutex::new(Vec::new());
-    let found = || FOUND.lock().unwrap_or_else(|p| p.into_inner());
-    if !found().contains(&options.adapter) {
-        let instance = headless::gpu::vulkan_instance();
-        if let Err(e) = headless::gpu::select_adapter(&instance, &options.adapter) {
-            bail!("{e}");
+    {
+        let mut found = FOUND.lock().unwrap_or_else(|p| p.into_inner());
+        if !found.contains(&options.adapter) {
+            let instance = headless::gpu::vulkan_instance();
+            if let Err(e) = headless::gpu::select_adapter(&instance, &options.adapter) {
+                bail!("{e}");
+            }
+            drop(instance);
+            found.push(options.adapter.clone());
         }
-        drop(instance);
-        found().push(options.adapter.clone());
     }
     // References are checked up front too: a tampered or missing one is no student's fault.
     let mut expected: Vec<RgbaImage> = exercise
