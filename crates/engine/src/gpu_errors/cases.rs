@@ -385,6 +385,21 @@ pub const CASES: &[Case] = &[
         },
     },
     Case {
+        // A uniform buffer where the layout (here written out; from a `var<storage>` with
+        // `layout: None`) says storage: the hint offers the shader's declaration first.
+        name: "buffer_usage_missing_storage_of_a_uniform",
+        make: |gpu| {
+            let storage = wgpu::BufferBindingType::Storage { read_only: true };
+            let l = bgl(gpu, layout_entry(wgpu::ShaderStages::COMPUTE, storage));
+            let u = uniform(
+                gpu,
+                16,
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::UNIFORM,
+            );
+            bind_group(gpu, &l, &u);
+        },
+    },
+    Case {
         name: "buffer_usage_missing_copy_dst",
         make: |gpu| {
             let u = uniform(gpu, 16, wgpu::BufferUsages::UNIFORM);

@@ -256,6 +256,38 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
             .copied()
             .collect::<Vec<_>>()
             .join(" | ");
+        let add_flag = format!(
+            "Add the flag where it is created: `usage: {}`.",
+            flags(&combined)
+        );
+        // A uniform buffer bound where the shader declares var<storage> (or the reverse) with
+        // the pipeline's layout taken from the shader (`layout: None`): the buffer's usage
+        // says what it was made for, so the shader's declaration is the likelier slip, and
+        // its fix comes first (exercise 5's time step, declared var<storage>, was told to
+        // make the buffer a storage buffer).
+        let declared = |flag: &str| has.split(" | ").any(|f| f == flag);
+        let shader_side = match needs {
+            "STORAGE" if declared("UNIFORM") && !declared("STORAGE") => Some(
+                "The buffer is made for a uniform: if the shader declares this binding \
+                 `var<storage>`, declare it `var<uniform>` instead.",
+            ),
+            "UNIFORM" if declared("STORAGE") && !declared("UNIFORM") => Some(
+                "The buffer is made for storage: if the shader declares this binding \
+                 `var<uniform>`, declare it `var<storage, read>` (or `read_write`) instead.",
+            ),
+            _ => None,
+        };
+        let hints = match shader_side.filter(|_| kind == "Buffer") {
+            Some(shader) => vec![
+                shader.to_string(),
+                format!(
+                    "Or, if it is meant to be bound that way, add the flag where it is created: \
+                     `usage: {}`.",
+                    flags(&combined)
+                ),
+            ],
+            None => vec![add_flag],
+        };
         return Some((
             if kind == "Buffer" {
                 Diagnosis::BufferUsageMissing
@@ -268,10 +300,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
                 flags(needs),
                 p.call
             ),
-            vec![format!(
-                "Add the flag where it is created: `usage: {}`.",
-                flags(&combined)
-            )],
+            hints,
         ));
     }
     if let Some(line) = p.line("requires vertex buffer") {

@@ -18,11 +18,31 @@ pub fn report(report: &GradeReport, style: &Style) -> String {
     // One line for what passed, and a reason for checks that did not run said once: the
     // report for one mistake fits on a screen (tests/course/fixtures.rs holds it to that). The
     // passed checks' messages stay in the JSON report and on the page.
-    let mut reasons: Vec<&str> = Vec::new();
+    // A reason is the same when it differs only in the check's own scene ("Not checked: scene
+    // walls did not render", "... scene still ..."): ex5's ten scenes, all refused by wgpu,
+    // took 59 lines before, 41 now.
+    let mut reasons: Vec<String> = Vec::new();
+    let mut follow_ons: Vec<&str> = Vec::new();
     for check in &report.checks {
-        let said = check.verdict == Verdict::Skipped && reasons.contains(&check.message.as_str());
+        let reason = match check.name.scene() {
+            Some(scene) => check
+                .message
+                .replace(&format!("scene {scene} "), "scene \u{0} "),
+            None => check.message.clone(),
+        };
+        let mut said = check.verdict == Verdict::Skipped && reasons.contains(&reason);
         if check.verdict == Verdict::Skipped && !said {
-            reasons.push(&check.message);
+            reasons.push(reason);
+        }
+        // A failure that only points back at an earlier one ("wgpu refused it with the same
+        // error as scene bounce (see above)") is said once; the later ones are their headings.
+        if check.verdict == Verdict::Fail
+            && check.hints.is_empty()
+            && check.diagnostics.is_empty()
+            && check.message.ends_with("(see above).")
+        {
+            said = follow_ons.contains(&check.message.as_str());
+            follow_ons.push(&check.message);
         }
         // A bonus not attempted is its heading alone: its details would read as another
         // mistake in the exercise (they stay in the JSON report and on the page).
@@ -259,6 +279,58 @@ mod tests {
         );
         assert!(!text.contains('✗'), "{text}");
         assert!(text.contains("Score 10/10 + 4 bonus · passed"), "{text}");
+    }
+
+    #[test]
+    fn follow_on_failures_and_reasons_that_differ_only_in_their_scene_are_said_once() {
+        let first = CheckResult::new("scene:bounce", "scene bounce", 1.0)
+            .fail("wgpu refused to build or draw this scene: the cause.")
+            .hint("Fix the cause.");
+        let mut checks = vec![first];
+        for scene in ["bounce", "walls", "still"] {
+            if scene != "bounce" {
+                checks.push(
+                    CheckResult::new(
+                        format!("scene:{scene}").as_str(),
+                        format!("scene {scene}"),
+                        1.0,
+                    )
+                    .fail("wgpu refused it with the same error as scene bounce (see above)."),
+                );
+            }
+            let mut particles = CheckResult::new(
+                format!("particles:{scene}").as_str(),
+                format!("particles of scene {scene}"),
+                1.0,
+            );
+            particles.verdict = Verdict::Skipped;
+            particles.message = format!("Not checked: scene {scene} did not render (see above).");
+            checks.push(particles);
+        }
+        let report = GradeReport::new(
+            "ex5",
+            "Particles",
+            "exercises/ex5".to_string(),
+            None,
+            checks,
+            Default::default(),
+        );
+        let text = super::report(&report, &Style::plain());
+        assert_eq!(
+            text.matches("did not render (see above)").count(),
+            1,
+            "{text}"
+        );
+        assert_eq!(
+            text.matches("the same error as scene bounce").count(),
+            1,
+            "{text}"
+        );
+        assert!(
+            text.contains("  ✗ scene still [0/1]\n  - particles of scene still [0/1]\n"),
+            "the later ones are their headings: {text}"
+        );
+        assert!(text.contains("hint: Fix the cause."), "{text}");
     }
 
     #[test]
