@@ -1,4 +1,4 @@
-//! The sandbox (crates/engine/src/sandbox.rs) against the submissions a cheater would write: one
+//! The sandbox (crates/sandbox/src/sandbox.rs) against the submissions a cheater would write: one
 //! per attack class, each the ex2 solution plus the attack, graded together with two honest
 //! copies of the solution in one real `harness grade ex2 ... --hidden-seed` batch (one build
 //! each, shared by every test here). Without the sandbox each attack succeeds (the first three

@@ -1,4 +1,4 @@
-//! What the sandbox (`kata_engine::sandbox`) costs each child, for `harness bench`:
+//! What the sandbox (`kata_sandbox::sandbox`) costs each child, for `harness bench`:
 //!
 //! - `sandbox/setup`: building and enforcing a run's Landlock ruleset (opening each allowed
 //!   path, `landlock_create_ruleset`, `add_rule`s, `restrict_self`), in a fresh thread, less
@@ -11,8 +11,8 @@
 
 use super::{median_seconds, BenchFigure};
 use anyhow::Context;
-use kata_engine::contain::{self, Limits};
-use kata_engine::sandbox;
+use kata_sandbox::contain::{self, Limits};
+use kata_sandbox::sandbox;
 use std::path::Path;
 use std::process::{Command, Stdio};
 

@@ -1,15 +1,13 @@
 //! shader-kata's grading engine, a crate of its own (the harness, the CLI, re-exports its
 //! modules under their old names: `harness::grade`, `harness::engine`, ...): what a check does
 //! from a submission's folder to its report. The plan of checks ([`plan`]), the stages and how
-//! they stop ([`engine`], [`grade`]), the staged cargo build ([`cargo_build`]), the runner and
-//! its containment ([`runner`], [`contain`], [`sandbox`]), the references and their manifest
+//! they stop ([`engine`], [`grade`]), the references and their manifest
 //! ([`reference`], [`integrity`]), hidden variants ([`hidden`]), the particle check
 //! ([`simulation`]), interface checks ([`interface`]), wgpu errors in course language
 //! ([`gpu_errors`]), the WGSL step's report ([`shader_report`]), solution markers ([`markers`])
-//! and fixtures ([`fixture`]). ARCHITECTURE.md, "The flow of a check", walks through it.
+//! and fixtures ([`fixture`]); the staged cargo build, the runner and its containment are
+//! kata-sandbox's (re-exported below). ARCHITECTURE.md, "The flow of a check", walks through it.
 
-pub mod cargo_build;
-pub mod contain;
 pub mod engine;
 pub mod fixture;
 pub mod gpu_errors;
@@ -21,14 +19,17 @@ pub mod interface;
 pub mod markers;
 pub mod plan;
 pub mod reference;
-pub mod runner;
-pub mod sandbox;
 pub mod shader_report;
 pub mod simulation;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the
 /// reference manifest.
 pub const WGPU_VERSION: &str = "24.0.5";
+
+// The staged cargo build, the runner and its containment: a crate of their own
+// (crates/sandbox), re-exported here so `crate::sandbox::...` and `kata_engine::runner::...`
+// paths are what they were.
+pub use kata_sandbox::{cargo_build, contain, runner, sandbox};
 
 // The other crates under their module names, so that `crate::course::...` and
 // `crate::report::...` paths read as they do in the harness.

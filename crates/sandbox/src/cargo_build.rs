@@ -23,6 +23,10 @@ use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 /// The dependencies a submission may use, taken from the workspace's `[workspace.dependencies]`.
+// Where the staged builds' files are, shared with the sandbox (`paths.rs`); re-exported so
+// `cargo_build::target_dir` and `cargo_build::files_under` are what they were.
+pub use crate::paths::{files_under, target_dir};
+
 const SUBMISSION_DEPENDENCIES: [&str; 2] = ["wgpu", "bytemuck"];
 
 /// Diagnostics shown per build: the first few errors say what to fix; the rest repeat them.
@@ -148,7 +152,7 @@ pub fn build(
     let succeeded = status.success() && binary.exists();
     let cargo_error = if !succeeded && !diagnostics.iter().any(|d| d.severity == Severity::Error) {
         crate::sandbox::launch_failure(status, &stderr)?;
-        Some(crate::runner::last_lines(&stderr, 20))
+        Some(crate::tail::last_lines(&stderr, 20))
     } else {
         None
     };
@@ -212,23 +216,6 @@ fn content_key(
         .collect())
 }
 
-/// Every file under `dirs`, recursively (folders left out), in no particular order: what the
-/// framework's content keys hash (here and in `sandbox.rs`).
-pub(crate) fn files_under(mut pending: Vec<PathBuf>) -> std::io::Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir)?.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else {
-                files.push(path);
-            }
-        }
-    }
-    Ok(files)
-}
-
 /// Keeps a built executable under its content key, with its warnings beside it. A hard link
 /// costs no space; cargo writes a new file on its next build rather than changing this one.
 fn keep(binary: &Path, cached: &Path, diagnostics: &[Diagnostic]) -> anyhow::Result<()> {
@@ -251,13 +238,6 @@ fn read_cached_diagnostics(cached: &Path) -> Vec<Diagnostic> {
         .ok()
         .and_then(|b| serde_json::from_slice(&b).ok())
         .unwrap_or_default()
-}
-
-/// The target directory staged builds share with the workspace.
-pub fn target_dir(workspace: &Workspace) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace.root.join("target"))
 }
 
 /// A short stable name for a submission folder, so each folder keeps its own staged crate and

@@ -11,7 +11,7 @@
 //! counts what an unbounded allocation grows and can be checked against `VmData`, so it is the
 //! one used.
 
-use crate::sandbox::Rules;
+use crate::rules::Rules;
 use std::ffi::OsString;
 use std::path::Path;
 use std::process::{Command, ExitCode, ExitStatus};
@@ -161,7 +161,7 @@ fn apply_and_exec(
         return std::io::Error::other(format!("setting the limits: {e}"));
     }
     // The Landlock sandbox, last before the exec (sandbox.rs).
-    if let Some(Err(e)) = sandbox.map(crate::sandbox::apply) {
+    if let Some(Err(e)) = sandbox.map(crate::rules::apply) {
         return std::io::Error::other(format!("setting up the sandbox: {e}"));
     }
     use std::os::unix::process::CommandExt;

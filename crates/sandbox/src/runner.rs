@@ -4,7 +4,7 @@
 
 use crate::contain::{self, Limits};
 use anyhow::Context;
-use headless::protocol::{Request, Response, SceneOutcome, REQUEST_ENV, RESPONSE_FILE};
+use kata_protocol::{Request, Response, SceneOutcome, REQUEST_ENV, RESPONSE_FILE};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{ExitStatus, Stdio};
@@ -12,6 +12,10 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// Bytes of stdout and of stderr kept from a child; the rest is counted, not stored.
+// The tail of a child's output (`tail.rs`, shared with the build and the sandbox); re-exported
+// so `runner::last_lines` is what it was.
+pub use crate::tail::last_lines;
+
 const OUTPUT_CAP: usize = 64 * 1024;
 
 /// How long the parent waits for a child's pipes to close once the child is gone. A process
@@ -263,10 +267,4 @@ fn capture(pipe: Option<impl Read + Send + 'static>) -> Capture {
         });
     }
     Capture { state }
-}
-
-/// The last `n` non-blank lines of a process's output, for feedback.
-pub fn last_lines(text: &str, n: usize) -> String {
-    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    lines[lines.len().saturating_sub(n)..].join("\n")
 }
