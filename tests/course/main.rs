@@ -10,6 +10,7 @@ mod dev;
 mod diff;
 mod fixtures;
 mod hostile;
+mod module_cycles;
 mod new_exercise;
 mod page;
 mod plan;

@@ -2,8 +2,7 @@
 //! Exercise 1, where a fact (one pixel value) says more than an image metric.
 
 use super::diagnose::{channel_permutation, Permutation};
-use super::picture::stored_in;
-use super::{close, fraction_not, rgb};
+use super::{close, fraction_not, rgb, stored_in};
 use crate::report::{CheckResult, Diagnosis};
 use headless::protocol::TargetFormat;
 use image::RgbaImage;

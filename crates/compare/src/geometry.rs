@@ -7,8 +7,8 @@
 //! right, so only its colours tell a mirrored triangle from a correct one.
 
 use super::diagnose::Mask;
-use super::picture::graded_ssim;
 use crate::report::Diagnosis;
+use crate::score::graded_ssim;
 use image::RgbaImage;
 
 /// A diagnosis: its code, what it says, what to try.

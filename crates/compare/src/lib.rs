@@ -12,6 +12,7 @@ pub mod hints;
 pub mod picture;
 pub mod points;
 pub mod post;
+pub mod score;
 pub mod sdf;
 pub mod texture;
 pub mod tone;
@@ -39,6 +40,14 @@ pub struct SceneOutput {
 
 /// A scene's output, or the failed check that says why there is none.
 pub type SceneImage = Result<SceneOutput, Box<CheckResult>>;
+
+/// " (bytes of the Rgba8UnormSrgb target)", said after quoted colours.
+pub fn stored_in(target: Option<headless::protocol::TargetFormat>) -> String {
+    match target {
+        Some(format) => format!(" (bytes of the {format:?} target)"),
+        None => String::new(),
+    }
+}
 
 /// An RGB triple as feedback prints it: `rgb(100, 149, 237)`.
 pub fn rgb(p: Rgba<u8>) -> String {

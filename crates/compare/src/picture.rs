@@ -2,9 +2,8 @@
 //! failure the diagnosis that explains it.
 
 use super::diagnose::{Mask, PERMUTATIONS};
-use super::{fraction_not, rgb};
-use crate::metric::region::{self, graded_and_whole, region_ssim};
-use crate::metric::ssim::{ColourSsim, SsimError};
+use super::{fraction_not, rgb, stored_in};
+use crate::metric::ssim::ColourSsim;
 use crate::report::{CheckResult, Diagnosis};
 use image::RgbaImage;
 
@@ -36,37 +35,9 @@ pub struct PictureContext<'a> {
     pub clears: bool,
 }
 
-/// " (bytes of the Rgba8UnormSrgb target)", said after quoted colours.
-pub(super) fn stored_in(target: Option<headless::protocol::TargetFormat>) -> String {
-    match target {
-        Some(format) => format!(" (bytes of the {format:?} target)"),
-        None => String::new(),
-    }
-}
-
-/// The graded score: canonical SSIM per channel over the region drawn in either image (see
-/// [`crate::metric::region`]), against the background the reference shows at its corner.
-pub fn graded_ssim(actual: &RgbaImage, expected: &RgbaImage) -> Result<ColourSsim, SsimError> {
-    let region = graded_region(actual, expected)?;
-    region_ssim(actual, expected, &region)
-}
-
-/// [`graded_ssim`] and the whole-image SSIM, `(graded, whole)`, from one SSIM map per channel:
-/// the metric's [`crate::metric::region::graded_and_whole`], which the bench times.
-pub fn graded_and_whole_ssim(
-    actual: &RgbaImage,
-    expected: &RgbaImage,
-) -> Result<(ColourSsim, ColourSsim), SsimError> {
-    graded_and_whole(actual, expected)
-}
-
-/// The region [`graded_ssim`] averages over ([`crate::metric::region::graded_region`]), or why
-/// the images cannot be compared ([`crate::metric::region::comparable`], the refusals of
-/// [`crate::metric::region::graded_and_whole`]).
-fn graded_region(actual: &RgbaImage, expected: &RgbaImage) -> Result<Vec<bool>, SsimError> {
-    region::comparable(actual, expected)?;
-    Ok(region::graded_region(actual, expected))
-}
+// The graded score lives below this dispatcher and the comparators that use it (`score.rs`);
+// re-exported so `picture::graded_ssim` is what it was.
+pub use crate::score::{graded_and_whole_ssim, graded_ssim};
 
 /// Grades one scene by SSIM and explains a failure.
 pub fn grade(

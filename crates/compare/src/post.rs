@@ -7,9 +7,9 @@
 //! reference's output of the pass before), and the one the student's output matches to within
 //! rounding names the diagnosis. A failing output that matches none is described, not guessed.
 
-use super::picture::graded_ssim;
 use crate::report::CheckResult;
 use crate::report::Diagnosis;
+use crate::score::graded_ssim;
 use image::RgbaImage;
 
 /// The luminance weights of the course's threshold.

@@ -5,8 +5,8 @@
 use super::colour::{linear_to_srgb, srgb_to_linear};
 use super::diagnose::Mask;
 use super::geometry::Finding;
-use super::picture::graded_ssim;
 use crate::report::Diagnosis;
+use crate::score::graded_ssim;
 use image::RgbaImage;
 
 /// Below this share of the reference's light the shape is "too dark"; above its inverse

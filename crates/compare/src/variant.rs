@@ -3,9 +3,9 @@
 //! two references differ, shows that the variant had no effect. The bonus was then not
 //! attempted, which the text report says instead of "not passed" (`render/text.rs`).
 
-use super::picture::graded_ssim;
 use crate::course::{ExerciseSpec, SceneSpec};
 use crate::report::{CheckResult, Diagnosis};
+use crate::score::graded_ssim;
 use crate::SceneImage;
 use image::RgbaImage;
 

@@ -8,7 +8,7 @@
 //! the commands that print it (`diff`, `bless`), and the gate check the report shows. A run that
 //! went wrong (a panic, a crash, a timeout, the sandbox's refusal, a wgpu error) is not a stage
 //! failure: it is per scene, since the scenes before a crash still rendered, and each failed
-//! scene carries the check that says why ([`crate::grade::SceneImage`]); [`SceneFailed`] is that
+//! scene carries the check that says why ([`crate::run::SceneImage`]); [`SceneFailed`] is that
 //! check for the commands that need every scene (`bless`, hidden variants, `bench`).
 //!
 //! What each command does with the outcome stays its own: `check` grades it, `bless` writes
@@ -18,9 +18,10 @@ use crate::cargo_build;
 use crate::check_id::CheckId;
 use crate::course::{ExerciseSpec, SceneSpec};
 use crate::diagnostic::{Diagnostic, Severity};
-use crate::grade::{self, CheckOptions, Rendered, SceneOutput};
+use crate::gates;
 use crate::plan::Stage;
 use crate::report::{CheckResult, Verdict};
+use crate::run::{self, CheckOptions, Rendered, SceneOutput};
 use crate::submission::{SourceFile, Submission};
 use crate::workspace::Workspace;
 use std::fmt;
@@ -46,7 +47,7 @@ pub enum Stopped {
         file: String,
         /// The failed check's message, with the first error's position.
         message: String,
-        /// The reason the scenes give for not running (from `grade::shader_checks`).
+        /// The reason the scenes give for not running (from `gates::shader_checks`).
         not_run: String,
         /// The errors, drawn.
         diagnostics: Vec<Diagnostic>,
@@ -105,7 +106,7 @@ impl Stopped {
     }
 
     /// The first failed gate among the checks the stages filled, in stage order. `blocking` is
-    /// `grade::shader_checks`'s reason, which names the first shader check that stops the run:
+    /// `gates::shader_checks`'s reason, which names the first shader check that stops the run:
     /// it is the first failed `wgsl:`, `entry-points:` or `bounds:` check, since they are filled
     /// in that order and an interface mismatch never stops the run.
     fn first(checks: &[CheckResult], blocking: Option<String>) -> Option<Stopped> {
@@ -218,7 +219,7 @@ pub struct Executable {
 }
 
 impl Executable {
-    /// Runs it on `scenes` of the exercise, in a sandboxed child process (`grade::run_scenes`).
+    /// Runs it on `scenes` of the exercise, in a sandboxed child process (`run::run_scenes`).
     /// An `Err` is the harness's own failure (the child could not open the GPU, a reference is
     /// missing); what the submission did wrong is in each scene's outcome.
     pub fn run(
@@ -228,7 +229,7 @@ impl Executable {
         scenes: &[SceneSpec],
         options: &CheckOptions,
     ) -> anyhow::Result<Rendered> {
-        grade::run_scenes(
+        run::run_scenes(
             workspace,
             exercise,
             &self.submission,
@@ -239,7 +240,7 @@ impl Executable {
         )
     }
 
-    /// The folder name of the submission's outputs ([`grade::output_label`]).
+    /// The folder name of the submission's outputs ([`run::output_label`]).
     pub fn label(&self) -> &str {
         &self.label
     }
@@ -268,16 +269,16 @@ pub fn prepare(
 ) -> anyhow::Result<Prepared> {
     let (files, missing) = submission.read(exercise);
     let files_ok = missing.is_empty();
-    let mut checks = vec![grade::files_check(exercise, submission, missing)];
+    let mut checks = vec![gates::files_check(exercise, submission, missing)];
     let mut blocking = None;
     let mut build_time = Duration::ZERO;
     let mut binary = None;
     if files_ok {
-        blocking = grade::shader_checks(exercise, &files, &mut checks);
+        blocking = gates::shader_checks(exercise, &files, &mut checks);
         let outcome =
             cargo_build::build(workspace, &exercise.id, submission, &files, options.quiet)?;
         build_time = outcome.duration;
-        checks.push(grade::build_check(&outcome));
+        checks.push(gates::build_check(&outcome));
         binary = outcome.binary;
     }
     let executable = match (Stopped::first(&checks, blocking), binary) {
@@ -285,7 +286,7 @@ pub fn prepare(
         (None, Some(binary)) => Ok(Executable {
             binary,
             submission: submission.clone(),
-            label: grade::output_label(workspace, exercise, submission),
+            label: run::output_label(workspace, exercise, submission),
         }),
         // cargo reported success without an executable: the build check failed, so this is
         // unreachable; said as a build failure rather than a panic.

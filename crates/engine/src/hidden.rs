@@ -7,8 +7,8 @@
 
 use crate::course::{ExerciseSpec, SceneSpec};
 use crate::engine;
-use crate::grade::CheckOptions;
 use crate::particles::initial::SplitMix64;
+use crate::run::CheckOptions;
 use crate::submission::Submission;
 use crate::workspace::Workspace;
 use anyhow::bail;

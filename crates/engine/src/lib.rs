@@ -10,6 +10,7 @@
 
 pub mod engine;
 pub mod fixture;
+pub mod gates;
 pub mod gpu_errors;
 pub mod grade;
 pub mod hidden;
@@ -19,6 +20,7 @@ pub mod interface;
 pub mod markers;
 pub mod plan;
 pub mod reference;
+pub mod run;
 pub mod shader_report;
 pub mod simulation;
 

@@ -244,3 +244,105 @@ pub enum BlessChange {
         ssim: Option<f64>,
     },
 }
+
+#[cfg(test)]
+mod scene_file_tests {
+    //! The manifest against the course file: tampered references, the version-1 migration
+    //! and stale fingerprints (the fingerprints themselves are `integrity.rs`'s).
+    use super::References;
+
+    fn references_with(scene_files: &str) -> References {
+        let dir = std::env::temp_dir().join(format!(
+            "kata-scene-files-{}-{}",
+            std::process::id(),
+            scene_files.len()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("manifest.json"),
+            format!(r#"{{"format_version": 1, "references": {{}}, "scene_files": {scene_files}}}"#),
+        )
+        .unwrap();
+        References::open(&dir).unwrap()
+    }
+
+    #[test]
+    fn a_modified_reference_is_refused_with_how_to_restore_and_bless() {
+        let dir = std::env::temp_dir().join(format!("kata-tampered-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let adapter = headless::protocol::AdapterReport {
+            name: "llvmpipe".into(),
+            driver: "llvmpipe".into(),
+            driver_info: "Mesa".into(),
+            backend: "Vulkan".into(),
+            device_type: "Cpu".into(),
+        };
+        let image = image::RgbaImage::from_pixel(64, 64, image::Rgba([10, 20, 30, 255]));
+        let mut refs = References::open(&dir).unwrap();
+        refs.bless("ex2", "triangle", &image, &adapter).unwrap();
+        refs.save().unwrap();
+        let blessed = References::open(&dir).unwrap();
+        assert_eq!(blessed.load("ex2", "triangle").unwrap(), image);
+        // The same picture with one pixel changed, written over the reference.
+        let mut other = image.clone();
+        other.put_pixel(0, 0, image::Rgba([255, 0, 0, 255]));
+        other.save(dir.join("ex2/triangle.png")).unwrap();
+        let e = blessed.load("ex2", "triangle").unwrap_err().to_string();
+        assert!(e.contains("does not match its hash"), "{e}");
+        assert!(e.contains("git checkout -- reference/"), "{e}");
+        assert!(e.contains("bless ex2"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_version_1_manifest_migrates_only_the_scene_files_it_can_vouch_for() {
+        let (path, hash) = crate::integrity::scene_file_hash("ex2").unwrap();
+        let same = references_with(&format!(r#"{{"{path}": "{hash}"}}"#));
+        same.verify_scene_file("ex2").unwrap();
+        assert_eq!(
+            same.manifest().fingerprints.get("ex2"),
+            crate::integrity::fingerprint("ex2").as_ref()
+        );
+        let changed = references_with(&format!(r#"{{"{path}": "{}"}}"#, "0".repeat(64)));
+        let e = changed.verify_scene_file("ex2").unwrap_err().to_string();
+        assert!(e.contains("does not record the fingerprint"), "{e}");
+        assert!(e.contains("bless ex2"), "{e}");
+        let e = changed.load("ex2", "triangle").unwrap_err().to_string();
+        assert!(e.contains("fingerprint"), "{e}");
+    }
+
+    #[test]
+    fn scenes_that_changed_since_bless_are_refused_but_hints_and_points_are_not_scenes() {
+        let course = crate::course::Course::load().unwrap();
+        let ex2 = course.exercise("ex2").unwrap();
+        let mut edited = ex2.clone();
+        edited.hints.push("a new hint".into());
+        edited.scenes[0].points += 1.0;
+        edited.scenes[0].min_ssim = Some(0.9);
+        edited.title.push('!');
+        assert_eq!(edited.reference_fingerprint(), ex2.reference_fingerprint());
+        let mut moved = ex2.clone();
+        moved.scenes[0].width += 64;
+        assert_ne!(moved.reference_fingerprint(), ex2.reference_fingerprint());
+
+        let dir = std::env::temp_dir().join(format!("kata-fingerprint-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("manifest.json"),
+            format!(
+                r#"{{"format_version": 2, "references": {{}}, "fingerprints": {{"ex2": "{}"}}}}"#,
+                moved.reference_fingerprint()
+            ),
+        )
+        .unwrap();
+        let stale = References::open(&dir).unwrap();
+        let e = stale.verify_scene_file("ex2").unwrap_err().to_string();
+        assert!(
+            e.contains("changed after its references were blessed"),
+            "{e}"
+        );
+        assert!(e.contains("bless ex2"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
