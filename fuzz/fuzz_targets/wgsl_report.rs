@@ -2,12 +2,12 @@
 //!
 //! The first byte picks the exercise's shader (so every exercise's entry-point rules are
 //! reached); the rest is the file. A panic, an abort, a hang or a broken promise of the report
-//! (`kata_engine::shader_report::broken_promise`) is a finding.
+//! (`kata_plan::shader_report::broken_promise`) is a finding.
 
 #![no_main]
 
 use kata_course::course::Course;
-use kata_engine::shader_report::{broken_promise, check_and_render, shader_exercises};
+use kata_plan::shader_report::{broken_promise, check_and_render, shader_exercises};
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 

@@ -21,16 +21,10 @@ const DARK: u8 = 80;
 /// holds the list, so that it can refuse others when it loads).
 pub use kata_course::vocabulary::FACTS;
 
-/// The title of the `output:SCENE:NAME` check.
+/// The title of the `output:SCENE:NAME` check: the course vocabulary's (the plan names the
+/// check without linking the comparators).
 pub fn title(name: &str, scene: &SceneSpec) -> String {
-    match name {
-        "checkerboard" if scene.hidden => format!(
-            "make_checkerboard(256, 256, 32) returns the course's bytes (hidden scene {})",
-            scene.name
-        ),
-        "checkerboard" => "make_checkerboard(256, 256, 32) returns the course's bytes".to_string(),
-        _ => format!("{name} of scene {}", scene.name),
-    }
+    kata_course::vocabulary::fact_title(name, &scene.name, scene.hidden)
 }
 
 /// Grades one named output; `check` is the planned `output:` check, `bytes` is `None` when

@@ -31,3 +31,16 @@ pub const HINTABLE: &[&str] = &[
 
 /// The facts the grader knows, by the output name a scene lists in `outputs`.
 pub const FACTS: [&str; 1] = ["checkerboard"];
+
+/// The title of the `output:SCENE:NAME` check of the fact `name` in scene `scene` (hidden or
+/// not): here, with the facts' names, so that the plan (kata-plan) names its checks without
+/// linking the comparators (`compare::facts::title` is this).
+pub fn fact_title(name: &str, scene: &str, hidden: bool) -> String {
+    match name {
+        "checkerboard" if hidden => format!(
+            "make_checkerboard(256, 256, 32) returns the course's bytes (hidden scene {scene})"
+        ),
+        "checkerboard" => "make_checkerboard(256, 256, 32) returns the course's bytes".to_string(),
+        _ => format!("{name} of scene {scene}"),
+    }
+}

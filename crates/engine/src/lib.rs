@@ -1,12 +1,13 @@
 //! shader-kata's grading engine, a crate of its own (the harness, the CLI, re-exports its
 //! modules under their old names: `harness::grade`, `harness::engine`, ...): what a check does
-//! from a submission's folder to its report. The plan of checks ([`plan`]), the stages and how
-//! they stop ([`engine`], [`grade`]), the references and their manifest
-//! ([`reference`], [`integrity`]), hidden variants ([`hidden`]), the particle check
-//! ([`simulation`]), interface checks ([`interface`]), wgpu errors in course language
-//! ([`gpu_errors`]), the WGSL step's report ([`shader_report`]), solution markers ([`markers`])
-//! and fixtures ([`fixture`]); the staged cargo build, the runner and its containment are
-//! kata-sandbox's (re-exported below). ARCHITECTURE.md, "The flow of a check", walks through it.
+//! from a submission's folder to its report: the stages and how they stop ([`engine`],
+//! [`gates`], [`run`], [`grade`]), the references and their manifest ([`reference`],
+//! [`integrity`]), hidden variants ([`hidden`]), the particle check ([`simulation`]), wgpu
+//! errors in course language ([`gpu_errors`]) and fixtures ([`fixture`]). The plan itself and
+//! the source-only checks (shader and interface checks, solution markers, the WGSL step's
+//! report) are kata-plan's, the staged cargo build, the runner and its containment
+//! kata-sandbox's (both re-exported below). ARCHITECTURE.md, "The flow of a check", walks
+//! through it.
 
 pub mod engine;
 pub mod fixture;
@@ -16,12 +17,8 @@ pub mod grade;
 pub mod hidden;
 pub mod images;
 pub mod integrity;
-pub mod interface;
-pub mod markers;
-pub mod plan;
 pub mod reference;
 pub mod run;
-pub mod shader_report;
 pub mod simulation;
 
 /// The wgpu version every exercise builds against (the course's API). Recorded in the
@@ -33,6 +30,11 @@ pub const WGPU_VERSION: &str = "24.0.5";
 // paths are what they were.
 pub use kata_sandbox::{cargo_build, contain, runner, sandbox};
 
+// The plan and the checks made from the source alone (WGSL, entry points, interface), with the
+// WGSL step's report: a crate of their own (crates/plan), which the fuzz target links without
+// this one; re-exported so `crate::plan::...` and `kata_engine::interface::...` are what they were.
+pub use kata_plan::{interface, markers, plan, shader_checks, shader_report};
+
 // The other crates under their module names, so that `crate::course::...` and
 // `crate::report::...` paths read as they do in the harness.
 use kata_compare as compare;
@@ -40,5 +42,4 @@ use kata_course::{course, submission, workspace};
 use kata_diagnostic as diagnostic;
 use kata_metric as metric;
 use kata_particles as particles;
-use kata_report::{check_id, render, report};
-use kata_wgsl as wgsl;
+use kata_report::{check_id, report};

@@ -425,7 +425,7 @@ mod tests {
         for expected in [
             "crates/wgsl/src/tests",
             "crates/wgsl/src/tests/snapshots",
-            "crates/engine/src/interface/tests.rs",
+            "crates/plan/src/interface/tests.rs",
             "crates/engine/src/gpu_errors/cases.rs",
             "crates/report/src/render/test_reports.rs",
             "crates/report/src/render/snapshots",

@@ -50,7 +50,7 @@ pub fn check_and_render(exercise: &ExerciseSpec, file: &str, bytes: &[u8]) -> Sh
         })
         .collect();
     let mut checks: Vec<CheckResult> = Vec::new();
-    crate::grade::shader_checks(exercise, &files, &mut checks);
+    crate::shader_checks::shader_checks(exercise, &files, &mut checks);
     let report = GradeReport::new(
         &exercise.id,
         &exercise.title,

@@ -277,7 +277,7 @@ pub fn particles(scene: &SceneSpec, sim: &SimulationSpec) -> CheckResult {
 
 /// `output:SCENE:NAME`: a named output graded as a fact, worth the scene's `output_points`.
 pub fn output(scene: &SceneSpec, name: &str) -> CheckResult {
-    let title = crate::compare::facts::title(name, scene);
+    let title = kata_course::vocabulary::fact_title(name, &scene.name, scene.hidden);
     of_scene(
         CheckResult::new(
             CheckId::Output {
