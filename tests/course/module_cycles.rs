@@ -393,19 +393,13 @@ fn cycle_from(
     walk(graph, start, &mut path, &mut seen).then_some(path)
 }
 
-/// Cycles found when this test was written, outside the crates the split worked on (the
-/// engine, the sandbox, the comparators): each as the crate's folder and its modules, sorted.
-/// Each is work left (ARCHITECTURE.md, "The grader's crates"); the test fails on any cycle not
-/// listed and on a listed one that is gone, so this list only shrinks.
-const KNOWN: &[&str] = &[
-    "crates/particles/src: causes, policy",
-    "crates/wgsl/src: function_errors, interface_errors, validate_errors",
-    "crates/wgsl/src: function_errors, validate_errors",
-    "crates/wgsl/src: parse_errors, parse_names",
-    "harness/src: commands, page",
-    "harness/src: commands::dev, commands::publish",
-    "harness/src: diff::html, diff::shell",
-];
+/// Cycles left, each as the crate's folder and its modules, sorted: work still to do
+/// (ARCHITECTURE.md, "The grader's crates"). The test fails on any cycle not listed and on a
+/// listed one that is gone, so this list only shrinks. Exercise 5's policy holds the types of a
+/// comparison and the reference run that `causes` reads, and calls `causes::diagnose` to fill
+/// in a comparison: breaking it means moving the policy, the reference and the comparison's
+/// types below both, a split of `policy.rs` of its own.
+const KNOWN: &[&str] = &["crates/particles/src: causes, policy"];
 
 #[test]
 fn no_crate_has_an_import_cycle_between_its_modules() {

@@ -8,7 +8,7 @@ use naga::{Module, ShaderStage};
 use super::names::is_near;
 use super::render::{to_diagnostic, Finding};
 use super::source::{all_fns, attributes_before, tokens};
-use super::validate_errors::stage_word;
+use super::validate_cx::stage_word;
 use kata_diagnostic::Diagnostic;
 
 /// What an exercise requires of a shader: an entry point by name and stage.

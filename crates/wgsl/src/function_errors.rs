@@ -10,7 +10,7 @@ use naga::{BinaryOperator, Expression, Handle, ScalarKind, Statement, TypeInner}
 
 use super::render::Finding;
 use super::types::{conversion, scalar_of, ExprTypes};
-use super::validate_errors::{capability, find_statement, Cx, Owner};
+use super::validate_cx::{capability, find_statement, Cx, Owner};
 
 /// Translates a `FunctionError` of `owner`.
 pub(crate) fn function(cx: &Cx, owner: Owner, err: &FunctionError) -> Option<Finding> {

@@ -14,7 +14,7 @@ use super::names::BUILTINS;
 use super::render::Finding;
 use super::source::{find_attribute, find_fn, find_struct, fn_param, fn_return, struct_member};
 use super::types::handle_name;
-use super::validate_errors::{stage_word, Cx, Owner};
+use super::validate_cx::{stage_word, Cx, Owner};
 
 /// Translates an `EntryPointError` of `ep`.
 pub(crate) fn entry_point(

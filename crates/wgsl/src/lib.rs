@@ -12,6 +12,7 @@ mod guard;
 mod interface_errors;
 mod limits;
 mod names;
+mod parse_cx;
 mod parse_errors;
 mod parse_names;
 mod parse_types;
@@ -19,6 +20,7 @@ mod render;
 mod source;
 mod statement_errors;
 mod types;
+mod validate_cx;
 mod validate_errors;
 
 #[cfg(test)]

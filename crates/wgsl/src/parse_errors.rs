@@ -11,7 +11,7 @@ use naga::front::wgsl::ParseError;
 
 use super::names;
 use super::render::Finding;
-use super::source::{line_col, tokens, Kind, Token};
+use super::source::{tokens, Kind, Token};
 
 /// Translates one parse error; `original` is naga's own drawing of it.
 pub(crate) fn translate(src: &str, err: &ParseError, original: String) -> Finding {
@@ -37,14 +37,9 @@ pub(crate) fn translate(src: &str, err: &ParseError, original: String) -> Findin
     f.original(original)
 }
 
-/// What a parse-error translation may look at.
-pub(super) struct Cx<'a> {
-    pub(super) src: &'a str,
-    pub(super) toks: &'a [Token<'a>],
-    /// naga's labels; the first is where naga located the error.
-    pub(super) labels: &'a [(Range<usize>, String)],
-    pub(super) at: Option<Range<usize>>,
-}
+// The context every parse-error translation shares (`parse_cx.rs`), below this dispatcher
+// and the name and type cases (`parse_names`, `parse_types`) that extend it.
+use super::parse_cx::Cx;
 
 /// `text` between `prefix` and `suffix`, when it has that shape.
 fn strip<'m>(text: &'m str, prefix: &str, suffix: &str) -> Option<&'m str> {
@@ -127,14 +122,6 @@ impl<'a> Cx<'a> {
             return Some(self.unexpected(msg));
         }
         None
-    }
-
-    pub(super) fn primary(&self) -> Range<usize> {
-        self.at.clone().unwrap_or(0..0)
-    }
-
-    pub(super) fn line_of(&self, offset: usize) -> u32 {
-        line_col(self.src, offset).0
     }
 
     fn wrong_argument_count(&self, msg: &str) -> Finding {

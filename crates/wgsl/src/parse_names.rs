@@ -2,7 +2,7 @@
 //! "did you mean" from the student's own file and from what GLSL/HLSL call things.
 
 use super::names::{self, BUILTINS};
-use super::parse_errors::Cx;
+use super::parse_cx::Cx;
 use super::render::Finding;
 use super::source::{declarations, Kind};
 

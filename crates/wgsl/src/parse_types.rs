@@ -3,7 +3,7 @@
 
 use std::ops::Range;
 
-use super::parse_errors::Cx;
+use super::parse_cx::Cx;
 use super::render::Finding;
 use super::types::literal_as;
 

@@ -10,7 +10,7 @@
 use super::{harness_failure, NOT_PASSED, PASSED};
 use crate::commands::dev::layout::list_exercise;
 use crate::course::{CompareMode, Course, ExerciseSpec, SceneSpec};
-use crate::diff::{buffers, heatmap, html, source, DiffReport, Picture, SceneDiff};
+use crate::diff::{buffers, group_by_scene, heatmap, html, source, DiffReport, Picture, SceneDiff};
 use crate::grade::{self, CheckOptions};
 use crate::metric;
 use crate::reference::References;
@@ -178,18 +178,6 @@ pub fn write(workspace: &Workspace, name: &str, report: &DiffReport) -> anyhow::
         .with_context(|| format!("writing {}", partial.display()))?;
     std::fs::rename(&partial, &path).with_context(|| format!("writing {}", path.display()))?;
     Ok(path)
-}
-
-/// The checks of `grade_scenes`, one group per scene (each scene check opens a group).
-pub(crate) fn group_by_scene(checks: Vec<CheckResult>) -> Vec<Vec<CheckResult>> {
-    let mut groups: Vec<Vec<CheckResult>> = Vec::new();
-    for check in checks {
-        if matches!(check.name, crate::check_id::CheckId::Scene(_)) || groups.is_empty() {
-            groups.push(Vec::new());
-        }
-        groups.last_mut().expect("pushed").push(check);
-    }
-    groups
 }
 
 fn verdict_word(verdict: Verdict) -> &'static str {

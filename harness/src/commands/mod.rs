@@ -8,6 +8,7 @@ pub mod check;
 pub mod compare;
 pub mod dev;
 pub mod diff;
+pub mod finding;
 pub mod hint;
 pub mod list;
 pub mod margin;

@@ -14,25 +14,9 @@ use std::fmt::Write;
 /// The marker text `#kata-check` holds when every image decoded.
 pub const OK_MARKER: &str = "kata-report-ok";
 
-/// HTML-escapes text for element content and quoted attribute values.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            // Control characters (a student's output may hold ESC) are not valid in HTML text.
-            c if c.is_control() && c != '\n' && c != '\t' => {
-                let _ = write!(out, "&#x{:X};", 0x2400 + (c as u32 & 0x1F));
-            }
-            c => out.push(c),
-        }
-    }
-    out
-}
+// Escaping lives with the shell every page shares (shell.rs, which escapes the title), below
+// this report and the student's page; re-exported so `diff::html::escape` is what it was.
+pub use super::shell::escape;
 
 /// The report's own style, after [`shell::BASE_STYLE`].
 const STYLE: &str = "

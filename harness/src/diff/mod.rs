@@ -10,6 +10,7 @@ pub mod html;
 pub mod shell;
 pub mod source;
 
+use crate::report::CheckResult;
 use image::RgbaImage;
 
 /// The whole report.
@@ -71,4 +72,17 @@ impl Picture {
             image: Err(why.into()),
         }
     }
+}
+
+/// The checks of `grade_scenes`, one group per scene (each scene check opens a group): the diff
+/// report's and the student's page's (`page/html.rs`) sections.
+pub fn group_by_scene(checks: Vec<CheckResult>) -> Vec<Vec<CheckResult>> {
+    let mut groups: Vec<Vec<CheckResult>> = Vec::new();
+    for check in checks {
+        if matches!(check.name, crate::check_id::CheckId::Scene(_)) || groups.is_empty() {
+            groups.push(Vec::new());
+        }
+        groups.last_mut().expect("pushed").push(check);
+    }
+    groups
 }

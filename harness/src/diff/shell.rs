@@ -3,10 +3,29 @@
 //! and a Content-Security-Policy that lets no request leave the page and runs only the page's
 //! own script, allowed by its SHA-256 hash.
 
-use super::html::escape;
 use image::RgbaImage;
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
+
+/// HTML-escapes text for element content and quoted attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            // Control characters (a student's output may hold ESC) are not valid in HTML text.
+            c if c.is_control() && c != '\n' && c != '\t' => {
+                let _ = write!(out, "&#x{:X};", 0x2400 + (c as u32 & 0x1F));
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
 
 /// The style both pages start from; each adds its own after it.
 pub const BASE_STYLE: &str = "

@@ -335,7 +335,7 @@ pub fn render(page: &Page) -> anyhow::Result<String> {
         html.push_str("<p id=\"kata-live\">Live: this page follows watch.</p>\n");
     }
     // The checks up to the first scene, then one section per scene with its checks and images.
-    let groups = crate::commands::diff::group_by_scene(report.checks.clone());
+    let groups = crate::diff::group_by_scene(report.checks.clone());
     let (gates, scene_groups): (Vec<_>, Vec<_>) = groups.into_iter().partition(|g| {
         !g.first()
             .is_some_and(|c| matches!(c.name, crate::check_id::CheckId::Scene(_)))

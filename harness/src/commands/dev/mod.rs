@@ -26,28 +26,10 @@ use crate::workspace::Workspace;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// One problem with the course.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Finding {
-    /// Which check found it: `layout`, `stray`, `manifest`, `drift`, `todo`, `hints`,
-    /// `stub-fails`, `solution-passes`.
-    pub check: &'static str,
-    /// The file or folder (workspace-relative, with `:LINE` where one is known).
-    pub path: String,
-    /// What is wrong and what to do.
-    pub message: String,
-}
-
-impl Finding {
-    /// A finding of `check` at `path`.
-    pub fn new(check: &'static str, path: impl Into<String>, message: impl Into<String>) -> Self {
-        Finding {
-            check,
-            path: path.into(),
-            message: message.into(),
-        }
-    }
-}
+// One problem with the course: its own module (`commands/finding.rs`), below `dev` and the
+// edition check of `publish`, which both report them; re-exported so `dev::Finding` is what
+// it was.
+pub use super::finding::Finding;
 
 /// One group of checks, as printed.
 struct Group {

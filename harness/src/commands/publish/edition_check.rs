@@ -5,7 +5,7 @@
 //! refuses hidden variants with the plain message. `dev check --no-edition` leaves it out.
 
 use super::rules::Edition;
-use crate::commands::dev::Finding;
+use crate::commands::finding::Finding;
 use crate::workspace::Workspace;
 use std::path::Path;
 use std::process::Command;
