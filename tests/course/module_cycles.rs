@@ -393,41 +393,22 @@ fn cycle_from(
     walk(graph, start, &mut path, &mut seen).then_some(path)
 }
 
-/// Cycles left, each as the crate's folder and its modules, sorted: work still to do
-/// (ARCHITECTURE.md, "The grader's crates"). The test fails on any cycle not listed and on a
-/// listed one that is gone, so this list only shrinks. Exercise 5's policy holds the types of a
-/// comparison and the reference run that `causes` reads, and calls `causes::diagnose` to fill
-/// in a comparison: breaking it means moving the policy, the reference and the comparison's
-/// types below both, a split of `policy.rs` of its own.
-const KNOWN: &[&str] = &["crates/particles/src: causes, policy"];
-
 #[test]
 fn no_crate_has_an_import_cycle_between_its_modules() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut new = Vec::new();
-    let mut known = BTreeSet::new();
+    let mut found = Vec::new();
     let dirs = crate_sources(&root);
     assert!(dirs.len() >= 10, "{dirs:?}");
     for dir in dirs {
         let name = dir.strip_prefix(&root).unwrap().display().to_string();
         for cycle in cycles(&sources(&dir)) {
-            let key = format!("{name}: {}", cycle.members().join(", "));
-            if KNOWN.contains(&key.as_str()) {
-                known.insert(key);
-            } else {
-                new.push(format!("{name}: {cycle}"));
-            }
+            found.push(format!("{name}: {cycle}"));
         }
     }
     assert!(
-        new.is_empty(),
+        found.is_empty(),
         "import cycles between modules (move what both use to a module below them):\n{}",
-        new.join("\n")
-    );
-    let gone: Vec<&&str> = KNOWN.iter().filter(|k| !known.contains(**k)).collect();
-    assert!(
-        gone.is_empty(),
-        "these cycles are gone: take them off KNOWN: {gone:?}"
+        found.join("\n")
     );
 }
 

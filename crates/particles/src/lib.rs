@@ -86,12 +86,16 @@
 //! wrong".
 
 pub mod arith;
+pub mod cause;
 pub mod causes;
+pub mod comparison;
 pub mod effects;
 pub mod initial;
 pub mod policy;
+pub mod reference;
 pub mod stability;
 pub mod stepper;
+pub mod tolerance;
 
 pub use arith::Variant;
 pub use causes::Cause;
