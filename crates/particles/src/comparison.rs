@@ -129,9 +129,10 @@ pub struct Comparison {
     /// Particles accepted only because a bounce decision was within rounding of a wall.
     pub wall_ambiguous: usize,
     /// Particles bit-identical to each variant's result, each counted under the first variant
-    /// (in [`Reference::variants`] order) it matches exactly: which arithmetic the GPU used.
-    /// A GPU that fuses shows its particles under `Unfused` where fusing changed nothing and
-    /// under `Fused` elsewhere; none are counted when particles are not checked one by one.
+    /// (in [`crate::reference::Reference::variants`] order) it matches exactly: which
+    /// arithmetic the GPU used. A GPU that fuses shows its particles under `Unfused` where
+    /// fusing changed nothing and under `Fused` elsewhere; none are counted when particles are
+    /// not checked one by one.
     pub exact: Vec<(Variant, usize)>,
     /// Likely causes of a failure, most specific first.
     pub causes: Vec<Cause>,
