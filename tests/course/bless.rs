@@ -170,9 +170,10 @@ fn bless_shows_each_scenes_margin_and_warns_of_a_pass_mark_too_close() {
     std::fs::write(&course, text.replace("min_ssim = 0.95", "min_ssim = 0.6")).unwrap();
     let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
     // The scratch course's references made on this machine first (they are a copy): lavapipe
-    // is compiled for the CPU's vector width, and a 256-bit llvmpipe draws ex2's triangle with
-    // 196 edge pixels unlike the committed ones (SSIM 0.99998), which bless rightly calls a
-    // change. What follows is about margins, not about this machine's rasteriser.
+    // is compiled for the CPU it runs on, and a 256-bit llvmpipe on an AVX2 EPYC draws ex2's
+    // triangle with 196 edge pixels unlike the committed ones (SSIM 0.99998), which bless
+    // rightly calls a change. What follows is about margins, not about this machine's
+    // rasteriser.
     let run = harness_with_env(&["bless", "ex2", "--yes", "-q"], &env);
     assert_eq!(run.code(), 0, "{}", run.explain());
 

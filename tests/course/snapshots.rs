@@ -84,9 +84,10 @@ fn json_report_for_swapped_channels() {
             check["message"] = "[build outcome]".into();
         }
     }
-    // Measured values to 3 decimals: lavapipe's rasteriser is compiled for the CPU's vector
-    // width, and a 256-bit llvmpipe (an AVX2 EPYC) renders this scene a little differently
-    // from a 512-bit one (AVX-512), moving SSIM in the fifth decimal (0.37961 and 0.37959).
+    // Measured values to 3 decimals: lavapipe's rasteriser is compiled for the CPU it runs
+    // on, and a 256-bit llvmpipe on an AVX2 EPYC renders this scene a little differently from
+    // the machine the snapshot was recorded on, moving SSIM in the fifth decimal (0.37961 and
+    // 0.37959).
     // The verdicts and diagnoses are the same on both, and on an H100 (docs/gpu-run.md).
     settings().bind(|| {
         insta::assert_json_snapshot!("ex2_channels_swapped_json", report, {
