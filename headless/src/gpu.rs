@@ -111,13 +111,33 @@ impl Gpu {
     /// WGSL-only edit needs no Rust rebuild. Use it where the course writes
     /// `include_str!("shader.wgsl")`.
     ///
-    /// Panics with a message naming the file if it cannot be read; the grader checks the files
-    /// exist before it runs anything, so this only fires when run by hand.
+    /// Panics if there is no such file, naming it and the shader files there are. The grader
+    /// copies the exercise's declared shaders only, so a misspelt name ends here; the panic is
+    /// reported at the caller's line (`#[track_caller]`), the student's `src/main.rs`, not
+    /// here in the framework.
+    #[track_caller]
     pub fn wgsl(&self, file: &str) -> String {
         let path = self.shader_dir.join(file);
-        let source = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("cannot read shader {}: {e}", path.display()));
-        local_arrays_as_var(&source)
+        match std::fs::read_to_string(&path) {
+            Ok(source) => local_arrays_as_var(&source),
+            Err(e) => {
+                let mut there: Vec<String> = std::fs::read_dir(&self.shader_dir)
+                    .map(|d| {
+                        d.flatten()
+                            .map(|e| e.file_name().to_string_lossy().into_owned())
+                            .filter(|n| n.ends_with(".wgsl"))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                there.sort();
+                let choices = if there.is_empty() {
+                    "there is no shader file beside src/".to_string()
+                } else {
+                    format!("the exercise's shader files are {}", there.join(", "))
+                };
+                panic!("gpu.wgsl({file:?}): cannot read {file} ({e}); {choices}")
+            }
+        }
     }
 }
 
