@@ -16,7 +16,7 @@ use super::{Page, Row, ScenePictures, Shot};
 use crate::diff::html::escape;
 use crate::diff::shell::{self, Scripts};
 use crate::render::style::Style;
-use crate::render::text::{check_body, fmt_points, points};
+use crate::render::text::{check_body, points};
 use crate::report::{CheckResult, GradeReport, Verdict};
 use std::fmt::Write;
 
@@ -135,10 +135,10 @@ pub fn score_line(report: &GradeReport) -> String {
         .as_ref()
         .map(|a| format!(" · rendered on {}, {}", a.name, a.driver_info))
         .unwrap_or_default();
+    // The score in the text report's own words ("10/10 + 4 bonus"): the page said "14/10".
     format!(
-        "Score {}/{} · {}{adapter}",
-        fmt_points(report.score),
-        fmt_points(report.max_score),
+        "Score {} · {}{adapter}",
+        crate::render::text::score_line(report),
         if report.passed {
             "passed"
         } else {
@@ -466,6 +466,33 @@ mod tests {
             live: None,
             file: "ex2.html".into(),
         }
+    }
+
+    #[test]
+    fn the_page_gives_bonus_points_as_the_terminal_does() {
+        let mut bonus = CheckResult::new(
+            crate::check_id::CheckId::Particles("gravity".into()),
+            "bonus: gravity",
+            4.0,
+        )
+        .pass("ok");
+        bonus.bonus = true;
+        let base = CheckResult::new(
+            crate::check_id::CheckId::Particles("bounce".into()),
+            "bounce",
+            10.0,
+        )
+        .pass("ok");
+        let report = GradeReport::new(
+            "ex5",
+            "Particles",
+            "exercises/ex5".into(),
+            None,
+            vec![base, bonus],
+            Default::default(),
+        );
+        // Not "Score 14/10", which reads as a bug.
+        assert_eq!(score_line(&report), "Score 10/10 + 4 bonus · passed");
     }
 
     #[test]
