@@ -297,3 +297,45 @@ fn watch_regrades_when_a_file_is_saved() {
         "one report before the save and one after:\n{all}"
     );
 }
+
+#[test]
+fn watch_counts_the_passes_that_check_recorded() {
+    // Student trial: ex1-ex4 passed with `check` (the progress file `list` reads), yet `watch`
+    // went back to ex1, because its state file had only its own passes. Every exercise passed
+    // with `check` here, and the state file says watch was on ex1 with nothing passed: watch
+    // grades nothing (nothing to build) and says so.
+    let workspace = scratch("checked");
+    let exercises = workspace.join("exercises");
+    std::fs::create_dir_all(&exercises).unwrap();
+    std::os::unix::fs::symlink(root().join("reference"), workspace.join("reference")).unwrap();
+    let progress: std::collections::BTreeMap<_, _> = every_solution(&exercises)
+        .into_iter()
+        .map(|(id, hash)| {
+            let status = serde_json::json!({
+                "passed": true, "score": 10.0, "max_score": 10.0, "content": hash,
+            });
+            (id, status)
+        })
+        .collect();
+    let kata = workspace.join("target/kata");
+    std::fs::create_dir_all(&kata).unwrap();
+    std::fs::write(
+        kata.join("progress.json"),
+        serde_json::to_vec(&serde_json::json!({ "exercises": progress })).unwrap(),
+    )
+    .unwrap();
+    let state = workspace.join("state.json");
+    std::fs::write(&state, r#"{"version": 1, "current": "ex1"}"#).unwrap();
+    let env = [
+        ("KATA_WORKSPACE", workspace.to_str().unwrap()),
+        ("KATA_STATE", state.to_str().unwrap()),
+    ];
+    let run = harness_with_env(&["watch", "--once"], &env);
+    assert_eq!(run.code(), 0, "{}", run.explain());
+    assert!(
+        run.stdout().contains("Every exercise passes"),
+        "{}",
+        run.explain()
+    );
+    assert!(!run.stdout().contains("Building"), "{}", run.explain());
+}

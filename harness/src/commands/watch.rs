@@ -106,7 +106,33 @@ fn watch(options: &WatchOptions) -> anyhow::Result<u8> {
     let style = Style::detect();
     let terminal = std::io::stdout().is_terminal();
 
-    let mut current = match options.exercise.as_deref().or(state.current.as_deref()) {
+    // A pass that `check` recorded (the progress file, which `list` shows) counts here too,
+    // for the same files: a student who passed ex1-ex4 with `check` and then ran `watch`
+    // was taken back to ex1 (student trial).
+    if dir_of_all == workspace.exercises() {
+        let progress = Progress::load(&workspace.kata());
+        for exercise in &course.exercises {
+            let now = content_hash(&dir_of_all.join(&exercise.id), exercise);
+            let checked = progress
+                .exercises
+                .get(&exercise.id)
+                .is_some_and(|s| s.passed && s.is_current(now.as_deref()));
+            if checked && !state.passes_now(&exercise.id, now.as_deref()) {
+                state.record(&exercise.id, true, now);
+            }
+        }
+    }
+    // Where watch left off, unless that exercise passes now: then the next that does not.
+    let resume = state.current.as_deref().and_then(|id| {
+        let at = course.exercises.iter().position(|e| e.id == id)?;
+        let e = &course.exercises[at];
+        if state.passes_now(id, content_hash(&dir_of_all.join(id), e).as_deref()) {
+            next_unpassed(&course, &state, &dir_of_all, at).map(|e| e.id.as_str())
+        } else {
+            Some(id)
+        }
+    });
+    let mut current = match options.exercise.as_deref().or(resume) {
         Some(id) => course.exercise(id)?,
         None => match next_unpassed(&course, &state, &dir_of_all, 0) {
             Some(e) => e,
