@@ -348,9 +348,14 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
             Some((_, _, _, at)) => {
                 // The figures stay; the cause and the hints are above. A particle check's first
                 // sentence holds its figures and the rest the first bad particle, which says
-                // nothing new; an image check's whole message is about its own scene.
+                // nothing new; an image check's first sentence ("Differs from the reference:
+                // similarity 0.86, needs 0.99 (...).") holds its scene's own figures, and the
+                // rest is the explanation above said again (student trial: three scenes of one
+                // mistake printed it three times). Other messages are their scene's alone.
+                let headline = check.message.starts_with("Differs from");
                 let figures = match (kind, check.message.find(". ")) {
                     ("particles", Some(end)) => check.message[..=end].to_string(),
+                    (_, Some(end)) if headline => check.message[..=end].to_string(),
                     _ => check.message.clone(),
                 };
                 // The code is for machines (it stays in `diagnosis`); the student reads the
@@ -651,5 +656,38 @@ mod feedback_tests {
             explained.message
         );
         assert_eq!(explain_passing_chain(chain.clone(), &[ok]), chain);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn image_check(scene: &str) -> CheckResult {
+        CheckResult::new(
+            format!("scene:{scene}").as_str(),
+            format!("scene {scene}"),
+            2.0,
+        )
+        .fail(format!(
+            "Differs from the reference: similarity 0.85, needs 0.99 (SSIM, {scene}). The \
+                 texture is not an sRGB format."
+        ))
+        .diagnose(Diagnosis::SrgbEncodedTwice)
+        .hint("Create the texture with an sRGB format.")
+    }
+
+    #[test]
+    fn a_mistake_is_explained_once_and_later_scenes_keep_their_figures() {
+        let checks = said_once(vec![image_check("quad"), image_check("repeat")]);
+        assert!(checks[0].message.contains("not an sRGB format"));
+        assert_eq!(checks[0].hints.len(), 1);
+        assert_eq!(
+            checks[1].message,
+            "Differs from the reference: similarity 0.85, needs 0.99 (SSIM, repeat). The same \
+             mistake as scene quad: see its explanation above."
+        );
+        assert!(checks[1].hints.is_empty());
+        assert_eq!(checks[1].diagnosis, Some(Diagnosis::SrgbEncodedTwice));
     }
 }
