@@ -118,7 +118,7 @@ pub fn grade(
             ));
     }
     if let Some(p) = channel_permutation(a3, e3, tolerance) {
-        return swapped(check, p, a, e, &stored);
+        return swapped(check, p, a, e, &stored, &clear(e3));
     }
     check
         .fail(format!(
@@ -139,6 +139,7 @@ fn swapped(
     a: image::Rgba<u8>,
     e: image::Rgba<u8>,
     stored: &str,
+    values: &str,
 ) -> CheckResult {
     check
         .fail(format!(
@@ -148,7 +149,11 @@ fn swapped(
             p.describe()
         ))
         .diagnose(Diagnosis::ChannelsSwapped)
-        .hint("wgpu::Color's fields are r, g, b, a in that order.")
+        // wgpu::Color's fields are named, so "in that order" was no help (student trial):
+        // the values themselves are.
+        .hint(format!(
+            "Give each of wgpu::Color's fields its own value: (r, g, b) = {values}, a: 1.0."
+        ))
 }
 
 #[cfg(test)]
