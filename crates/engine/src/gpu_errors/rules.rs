@@ -194,7 +194,9 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         return Some((
             Diagnosis::BindGroupNotSet,
             format!("The pipeline's layout has a bind group at index {index}, but none was set before the draw"),
-            vec![format!("Call pass.set_bind_group({index}, &self.bind_group, &[]) after set_pipeline and before draw.")],
+            // The field is the student's to name (the course's is `time_bind_group`): the hint
+            // names none (student trial: `&self.bind_group` is no field of theirs).
+            vec![format!("Call pass.set_bind_group({index}, ..., &[]) with the bind group you made for that layout, after set_pipeline and before draw.")],
         ));
     }
     if p.mentions("is not compatible with the corresponding BindGroupLayout") {
