@@ -141,8 +141,10 @@ impl Cx<'_> {
                 _ => {}
             }
         }
+        // A near struct field is the likely fix; the vector components would only distract
+        // from it (student trial: `in.colour` got both).
         if let Some(g) = names::closest(name, fields.iter().copied()) {
-            f = f.hint(format!("did you mean `.{g}`?"));
+            return f.hint(format!("did you mean `.{g}`?"));
         }
         f.hint("vectors have the components `x`, `y`, `z`, `w` (or `r`, `g`, `b`, `a`), as many as their size")
     }
