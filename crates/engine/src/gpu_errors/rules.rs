@@ -227,9 +227,14 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         return Some((
             Diagnosis::BufferTooSmall,
             format!("The buffer bound at `@group({group})` is {size} bytes, but the shader's type needs {wanted}"),
+            // Either side can be the slip, and the hints name no type of the student's (they
+            // named `Uniforms`, which ex3 has none of: student trial).
             vec![
-                "Create the buffer with the size of the Rust struct you write into it (std::mem::size_of::<Uniforms>()).".into(),
-                "WGSL pads: a vec3 takes 16 bytes and a struct's size is a multiple of its largest member's alignment. Add padding fields to the #[repr(C)] Rust struct so both sizes agree.".into(),
+                format!(
+                    "If the shader's type is not the value the Rust writes ({size} bytes), declare the binding with that value's type in the WGSL{}.",
+                    if size == 4 { " (4 bytes is one `f32`)" } else { "" }
+                ),
+                format!("If the shader's type is right, create the buffer with {wanted} bytes: std::mem::size_of of the #[repr(C)] Rust type you write into it. WGSL pads (a vec3 takes 16 bytes; a struct's size is a multiple of its largest member's alignment), so add padding fields to that Rust type until both sizes agree."),
             ],
         ));
     }
