@@ -119,7 +119,7 @@ impl Cx<'_> {
     }
 
     pub(super) fn bad_field(&self, name: &str) -> Finding {
-        let mut f = Finding::new(format!(
+        let f = Finding::new(format!(
             "`.{name}` is not a field or component of this value"
         ))
         .label(self.primary(), "no such field");
