@@ -536,6 +536,11 @@ fn cell_count(a: &Cells, e: &Cells) -> Option<Diagnosis> {
                 .to_string(),
         ));
     }
+    if want_across > 8 {
+        if let Some(mirrored) = mirror_repeated(a, e) {
+            return Some(mirrored);
+        }
+    }
     let cause = if want_across > 8 {
         "This bonus scene (frame.variant == Some(\"repeat\")) shows the texture three times \
          across and down: UVs from 0 to 3 with the Repeat address mode."
@@ -550,6 +555,48 @@ fn cell_count(a: &Cells, e: &Cells) -> Option<Diagnosis> {
              {want_across} and {want_down}."
         ),
         cause.to_string(),
+    ))
+}
+
+/// The tiles of the repeating scene alternate mirrored (AddressMode::MirrorRepeat): at each
+/// seam two cells of one grey meet, so the count alone said "22 cells where the reference
+/// shows 24" and sent the student to the UVs (student trial). Every odd tile, across and down,
+/// is compared with the reference's tile mirrored; the quad is three tiles each way, as the
+/// clamp check above assumes.
+fn mirror_repeated(a: &Cells, e: &Cells) -> Option<Diagnosis> {
+    if (a.width, a.height) != (e.width, e.height) || a.width < 6 || a.height < 6 {
+        return None;
+    }
+    // Tile t spans [t * size / 3, (t + 1) * size / 3): a quad 256 wide has tiles of 85.3
+    // pixels, and mirroring within each tile's own span keeps the seams where the GPU has them.
+    let mirror = |v: usize, size: usize| {
+        let t = (0..3).rev().find(|t| t * size / 3 <= v).unwrap_or(0);
+        let (start, end) = (t * size / 3, (t + 1) * size / 3);
+        if t == 1 {
+            start + (end - 1 - v)
+        } else {
+            v
+        }
+    };
+    let (mut same, mut n) = (0usize, 0usize);
+    for y in 0..a.height {
+        for x in 0..a.width {
+            n += 1;
+            same += (a.at(x, y) == e.at(mirror(x, a.width), mirror(y, a.height))) as usize;
+        }
+    }
+    if (same as f64) < 0.95 * n as f64 {
+        return None;
+    }
+    Some((
+        Code::MirrorRepeated,
+        "Every other tile is the reference's tile mirrored: the sampler mirrors the texture \
+         past the edge (AddressMode::MirrorRepeat), so two cells of one grey meet at each \
+         seam, where the reference repeats it."
+            .to_string(),
+        "Use wgpu::AddressMode::Repeat, not MirrorRepeat, for address_mode_u and \
+         address_mode_v."
+            .to_string(),
     ))
 }
 

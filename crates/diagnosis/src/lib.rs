@@ -120,6 +120,7 @@ diagnoses! {
     WrongFilter = "wrong_filter", SCENE, "the cell edges are blurred: a Linear sampler where the course asks for Nearest";
     TextureSheared = "texture_sheared", SCENE, "the checkerboard is sheared: each of the texture's rows was read from the wrong place";
     NotRepeated = "not_repeated", SCENE, "the texture appears once and its edge texels are stretched: the sampler clamps where it should repeat";
+    MirrorRepeated = "mirror_repeated", SCENE, "every other tile is the reference's tile mirrored: the sampler mirrors (MirrorRepeat) where it should repeat";
     WrongCellCount = "wrong_cell_count", SCENE, "the quad shows another number of checkerboard cells than the reference";
     VFlipped = "v_flipped", SCENE, "the texture is upside down: v runs the wrong way";
     // A signed distance field glyph (ex7).
