@@ -5,7 +5,8 @@
 //! cases) and an attribute offset in the middle of a field, and draws garbage.
 //!
 //! Checked: each vertex `@location` input has an attribute of a matching format, attributes
-//! start on a field of the vertex struct and do not overlap; each `@group/@binding` the shader
+//! start on a field of the vertex struct and do not overlap, a literal `array_stride` is the
+//! size of that struct (when every field's type is understood and it is `#[repr(C)]`); each `@group/@binding` the shader
 //! uses has a layout entry of the same type whose visibility includes the stages that use it.
 //! Whatever the Rust does not spell out as literals is skipped (`rust_side.rs`).
 
@@ -18,6 +19,77 @@ use crate::diagnostic::{Diagnostic, Severity};
 
 pub use check::grade_check;
 pub use rust_side::RustSide;
+
+/// The vertex struct a layout describes: the `T` of `array_stride: size_of::<T>()`; for a
+/// literal stride, the one struct that a `const`/`static` array holds (`const VERTICES:
+/// &[Vertex]`), or else the one struct whose fields start exactly at the attributes' offsets.
+/// `None` when that is not one struct for sure.
+fn vertex_struct<'a>(layout: &'a rust_side::VertexLayout, rust: &'a RustSide) -> Option<&'a str> {
+    if let Some(s) = &layout.stride_struct {
+        return rust.structs.contains_key(s).then_some(s.as_str());
+    }
+    let mut held: Vec<&str> = rust
+        .array_elements
+        .iter()
+        .map(String::as_str)
+        .filter(|e| rust.structs.contains_key(*e))
+        .collect();
+    held.sort_unstable();
+    held.dedup();
+    if let [one] = held[..] {
+        return Some(one);
+    }
+    let attrs = layout.attributes.as_ref()?;
+    let mut offsets: Vec<u64> = attrs.iter().map(|a| a.offset).collect::<Option<_>>()?;
+    offsets.sort_unstable();
+    let mut fitting = rust.structs.iter().filter(|(_, fields)| {
+        let mut starts: Vec<u64> = fields.iter().map(|(_, o, _)| *o).collect();
+        starts.sort_unstable();
+        starts == offsets
+    });
+    match (fitting.next(), fitting.next()) {
+        (Some((name, _)), None) => Some(name.as_str()),
+        _ => None,
+    }
+}
+
+/// What the Rust's one vertex layout says about its stride, for explaining wgpu's errors at
+/// draw time (the engine's `gpu_errors`), which name vertex counts but no sizes.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct VertexFacts {
+    /// `array_stride: size_of::<T>()`: the stride is one whole `T`.
+    pub stride_is_size_of: bool,
+    /// A literal `array_stride`, with where it is written.
+    pub literal_stride: Option<(u64, String, u32)>,
+    /// The vertex struct and its size, when known for sure.
+    pub vertex: Option<(String, u64)>,
+    /// Each attribute's location, offset and size in bytes, where literal.
+    pub attributes: Vec<(u32, u64, u64)>,
+}
+
+impl VertexFacts {
+    /// The facts of the Rust's vertex layout; nothing when it has none or several (which
+    /// layout a draw used is not a literal).
+    pub fn read(rust: &RustSide) -> VertexFacts {
+        let [layout] = &rust.vertex_layouts[..] else {
+            return VertexFacts::default();
+        };
+        VertexFacts {
+            stride_is_size_of: layout.stride_struct.is_some(),
+            literal_stride: layout
+                .stride
+                .map(|s| (s, layout.file.clone(), layout.stride_line)),
+            vertex: vertex_struct(layout, rust)
+                .and_then(|v| Some((v.to_string(), rust.sizes.get(v)?.size))),
+            attributes: layout
+                .attributes
+                .iter()
+                .flatten()
+                .filter_map(|a| Some((a.location, a.offset?, formats::format(&a.format)?.2)))
+                .collect(),
+        }
+    }
+}
 
 /// A shader stage, as both sides name it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -248,11 +320,28 @@ fn vertex(
             });
         }
     }
-    // Offsets against the vertex struct the stride names, and against each other.
-    let fields = layout
-        .stride_struct
-        .as_ref()
-        .and_then(|s| rust.structs.get(s).map(|f| (s, f)));
+    // A literal stride against the size of the vertex struct, when that size is sure: a
+    // stride of 24 for a 20-byte vertex leaves the buffer with fewer vertices than the draw
+    // asks for, which wgpu reports as a draw count and nothing before the run would say.
+    if let (Some(stride), Some(name)) = (layout.stride, vertex_struct(layout, rust)) {
+        if let Some(size) = rust.sizes.get(name).map(|s| s.size) {
+            if stride != size {
+                found.push(Mismatch {
+                    message: format!(
+                        "array_stride: {stride}, but a `{name}` is {size} bytes"
+                    ),
+                    shader_line: None,
+                    rust: Some((layout.file.clone(), layout.stride_line)),
+                    hint: format!(
+                        "write array_stride: std::mem::size_of::<{name}>() as u64, which stays right when the struct changes"
+                    ),
+                    severity: Severity::Error,
+                });
+            }
+        }
+    }
+    // Offsets against the vertex struct, and against each other.
+    let fields = vertex_struct(layout, rust).and_then(|s| rust.structs.get_key_value(s));
     for attr in attrs {
         let (Some(offset), Some((name, fields))) = (attr.offset, fields) else {
             continue;

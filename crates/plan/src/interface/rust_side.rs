@@ -29,6 +29,8 @@ pub struct VertexLayout {
     pub file: String,
     pub line: u32,
     pub stride: Option<u64>,
+    /// The line of `array_stride:`, where a wrong literal stride is reported.
+    pub stride_line: u32,
     /// The struct named in `size_of::<T>()`, when the stride is written that way.
     pub stride_struct: Option<String>,
     /// `None` when the attributes are not literals.
@@ -47,8 +49,15 @@ pub struct LayoutEntry {
     pub kind: Option<BindKind>,
 }
 
-/// A `#[repr(C)]`-style struct of 4-byte scalars: each field's name, offset and size.
+/// A `#[repr(C)]`-style struct: each field's name, offset and size.
 pub type Fields = Vec<(String, u64, u64)>;
+
+/// A struct whose size is known for sure: `#[repr(C)]` and every field's type understood.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StructSize {
+    pub size: u64,
+    pub align: u64,
+}
 
 /// Everything read from the Rust files.
 #[derive(Debug, Default)]
@@ -57,6 +66,11 @@ pub struct RustSide {
     pub entries: Vec<LayoutEntry>,
     /// Structs whose layout is known.
     pub structs: HashMap<String, Fields>,
+    /// Structs whose size is known for sure (`#[repr(C)]`, every field understood).
+    pub sizes: HashMap<String, StructSize>,
+    /// The element types of `const`/`static` slices and arrays (`const VERTICES: &[Vertex]`):
+    /// the vertex struct, when a literal stride does not name it.
+    pub array_elements: Vec<String>,
 }
 
 impl RustSide {
@@ -82,15 +96,21 @@ pub fn read(files: &[(String, String)]) -> RustSide {
             pipeline_layouts: Vec::new(),
             layouts: Vec::new(),
             raw_structs: Vec::new(),
+            array_elements: Vec::new(),
         };
         // Constants first, so that `attributes: &Self::ATTRIBS` resolves wherever it is used.
         ConstFinder(&mut c.consts).visit_file(&file);
         c.visit_file(&file);
-        for (name, fields) in &c.raw_structs {
-            if let Some(f) = struct_fields(fields, &side.structs) {
+        for (name, fields, repr_c) in &c.raw_structs {
+            if let Some((f, sized)) = struct_fields(fields, &side.sizes) {
                 side.structs.insert(name.clone(), f);
+                // Without #[repr(C)] Rust may reorder and pad fields as it likes: no size.
+                if *repr_c {
+                    side.sizes.insert(name.clone(), sized);
+                }
             }
         }
+        side.array_elements.extend(c.array_elements);
         side.vertex_layouts.extend(c.layouts);
         // A layout's group: its position in the `bind_group_layouts` that names it; with one
         // descriptor and pipeline layouts that list one layout each, group 0.
@@ -136,7 +156,9 @@ struct Collector {
     /// Each `bind_group_layouts: &[..]`: the names it lists, in group order.
     pipeline_layouts: Vec<Vec<Option<String>>>,
     layouts: Vec<VertexLayout>,
-    raw_structs: Vec<(String, syn::Fields)>,
+    /// Each struct's fields and whether it is `#[repr(C)]`.
+    raw_structs: Vec<(String, syn::Fields, bool)>,
+    array_elements: Vec<String>,
 }
 
 fn last_ident(path: &syn::Path) -> String {
@@ -341,33 +363,105 @@ fn binding_kind(e: &Expr) -> Option<BindKind> {
     }
 }
 
-/// Field sizes of a struct of 4-byte scalars and arrays of them (the course's vertex structs).
-fn struct_fields(fields: &syn::Fields, known: &HashMap<String, Fields>) -> Option<Fields> {
-    fn size(t: &syn::Type, known: &HashMap<String, Fields>) -> Option<u64> {
+/// A struct's fields with their `#[repr(C)]` offsets, and its size and alignment: each field
+/// starts at the next multiple of its alignment, and the size is rounded up to the largest
+/// alignment (what `std::mem::size_of` gives for `#[repr(C)]`). `None` as soon as one field's
+/// type is not understood: a guessed size would turn a right stride into a false alarm.
+fn struct_fields(
+    fields: &syn::Fields,
+    known: &HashMap<String, StructSize>,
+) -> Option<(Fields, StructSize)> {
+    fn layout(t: &syn::Type, known: &HashMap<String, StructSize>) -> Option<StructSize> {
         match t {
-            syn::Type::Path(p) => match last_ident(&p.path).as_str() {
-                "f32" | "u32" | "i32" => Some(4),
-                other => known.get(other).map(|f| f.iter().map(|(_, _, s)| s).sum()),
-            },
-            syn::Type::Array(a) => Some(size(&a.elem, known)? * int(&a.len)?),
+            syn::Type::Path(p) => {
+                let (size, align) = match last_ident(&p.path).as_str() {
+                    "f32" | "u32" | "i32" => (4, 4),
+                    "f64" | "u64" | "i64" => (8, 8),
+                    "u16" | "i16" => (2, 2),
+                    "u8" | "i8" => (1, 1),
+                    other => return known.get(other).copied(),
+                };
+                Some(StructSize { size, align })
+            }
+            syn::Type::Array(a) => {
+                let elem = layout(&a.elem, known)?;
+                Some(StructSize {
+                    size: elem.size * int(&a.len)?,
+                    align: elem.align,
+                })
+            }
             _ => None,
         }
     }
-    let mut offset = 0;
+    let mut offset: u64 = 0;
+    let mut align: u64 = 1;
     let mut out = Vec::new();
     for f in fields {
-        let s = size(&f.ty, known)?;
-        out.push((f.ident.as_ref()?.to_string(), offset, s));
-        offset += s;
+        let l = layout(&f.ty, known)?;
+        offset = offset.next_multiple_of(l.align);
+        out.push((f.ident.as_ref()?.to_string(), offset, l.size));
+        offset += l.size;
+        align = align.max(l.align);
     }
-    Some(out)
+    let size = offset.next_multiple_of(align);
+    Some((out, StructSize { size, align }))
+}
+
+/// `#[repr(C)]` (alone or with others, `#[repr(C, align(16))]` excepted: that changes the size).
+fn is_repr_c(attrs: &[syn::Attribute]) -> bool {
+    attrs.iter().any(|a| {
+        if !a.path().is_ident("repr") {
+            return false;
+        }
+        let mut c = false;
+        let mut other = false;
+        let _ = a.parse_nested_meta(|m| {
+            if m.path.is_ident("C") {
+                c = true;
+            } else {
+                other = true;
+                // Skip `align(16)`'s argument so the rest still parses.
+                if m.input.peek(syn::token::Paren) {
+                    let _ = m.input.parse::<proc_macro2::Group>();
+                }
+            }
+            Ok(())
+        });
+        c && !other
+    })
+}
+
+/// `&[T]`, `[T; N]`, `&[T; N]`: `T`, when it is a plain type name.
+fn element_of(t: &syn::Type) -> Option<String> {
+    match t {
+        syn::Type::Reference(r) => element_of(&r.elem),
+        syn::Type::Slice(s) => match &*s.elem {
+            syn::Type::Path(p) => Some(last_ident(&p.path)),
+            _ => None,
+        },
+        syn::Type::Array(a) => match &*a.elem {
+            syn::Type::Path(p) => Some(last_ident(&p.path)),
+            _ => None,
+        },
+        _ => None,
+    }
 }
 
 impl<'ast> Visit<'ast> for Collector {
     fn visit_item_struct(&mut self, i: &'ast syn::ItemStruct) {
         self.raw_structs
-            .push((i.ident.to_string(), i.fields.clone()));
+            .push((i.ident.to_string(), i.fields.clone(), is_repr_c(&i.attrs)));
         syn::visit::visit_item_struct(self, i);
+    }
+
+    fn visit_item_const(&mut self, i: &'ast syn::ItemConst) {
+        self.array_elements.extend(element_of(&i.ty));
+        syn::visit::visit_item_const(self, i);
+    }
+
+    fn visit_item_static(&mut self, i: &'ast syn::ItemStatic) {
+        self.array_elements.extend(element_of(&i.ty));
+        syn::visit::visit_item_static(self, i);
     }
 
     fn visit_local(&mut self, l: &'ast syn::Local) {
@@ -388,6 +482,7 @@ impl<'ast> Visit<'ast> for Collector {
                     file: self.path.clone(),
                     line: last_segment_line(&s.path),
                     stride: stride.and_then(|f| int(&f.expr)),
+                    stride_line: stride.map_or(0, line_of),
                     stride_struct: stride.and_then(|f| size_of_struct(&f.expr)),
                     attributes,
                 });

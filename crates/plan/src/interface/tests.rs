@@ -137,3 +137,59 @@ fn binding_type_visibility_and_missing_entries() {
     insta::assert_debug_snapshot!("binding_visibility", summary(&visibility));
     insta::assert_debug_snapshot!("binding_missing", summary(&missing));
 }
+
+#[test]
+fn a_literal_stride_is_checked_against_the_vertex_struct_s_size() {
+    let size_of = "array_stride: std::mem::size_of::<Vertex>() as u64,";
+    // ex4's Vertex is [f32; 3] and [f32; 2]: 20 bytes, named by `const VERTICES: &[Vertex]`.
+    let wrong = diagnose(
+        "ex4",
+        "shader.wgsl",
+        Some("vs_main"),
+        &[(size_of, "array_stride: 24,")],
+        &[],
+    );
+    assert_eq!(
+        summary(&wrong),
+        ["src/main.rs:24: array_stride: 24, but a `Vertex` is 20 bytes"]
+    );
+    assert!(wrong[0].hints[0].contains("std::mem::size_of::<Vertex>() as u64"));
+    let right = diagnose(
+        "ex4",
+        "shader.wgsl",
+        Some("vs_main"),
+        &[(size_of, "array_stride: 20,")],
+        &[],
+    );
+    assert!(right.is_empty(), "{:#?}", summary(&right));
+    // A field of a type the reading does not know (a glam vector): the size is not sure, so
+    // nothing is said, as for a computed stride.
+    let unknown = diagnose(
+        "ex4",
+        "shader.wgsl",
+        Some("vs_main"),
+        &[
+            (size_of, "array_stride: 24,"),
+            ("uv: [f32; 2],", "uv: glam::Vec2,"),
+        ],
+        &[],
+    );
+    assert!(unknown.is_empty(), "{:#?}", summary(&unknown));
+}
+
+#[test]
+fn struct_sizes_follow_repr_c_alignment() {
+    let side = RustSide::read(&[(
+        "src/main.rs".into(),
+        "#[repr(C)] struct A { a: u8, b: f32, c: u16 }
+         #[repr(C)] struct B { a: A, d: [u16; 3] }
+         struct NotC { a: f32, b: f32 }
+         #[repr(C, align(16))] struct Aligned { a: f32 }"
+            .into(),
+    )]);
+    assert_eq!(side.sizes["A"].size, 12);
+    assert_eq!(side.structs["A"][1], ("b".to_string(), 4, 4));
+    assert_eq!(side.sizes["B"].size, 20);
+    assert!(!side.sizes.contains_key("NotC"));
+    assert!(!side.sizes.contains_key("Aligned"));
+}
