@@ -9,6 +9,7 @@
 use crate::cargo_build;
 use crate::course::{ExerciseSpec, SceneSpec};
 use crate::diagnostic::Diagnostic;
+use crate::gpu_errors::VertexFacts;
 use crate::plan;
 use crate::reference::References;
 use crate::report::CheckResult;
@@ -105,9 +106,12 @@ pub fn run_scenes(
         }
         adapter = response.adapter.clone();
     }
+    // What the Rust's vertex layout says, so that a wgpu error naming counts (a draw beyond
+    // the vertex buffer) can tell a wrong stride from a wrong draw (`gpu_errors`).
+    let facts = vertex_facts(exercise, submission);
     let (images, partial_outputs) = scenes
         .iter()
-        .map(|scene| scene_image(scene, &run, submission))
+        .map(|scene| scene_image(scene, &run, submission, &facts))
         .unzip();
     // Everything needed is read; a leftover folder would only take space.
     let _ = std::fs::remove_dir_all(&work_dir);
@@ -117,6 +121,22 @@ pub fn run_scenes(
         partial_outputs,
         duration: run.duration,
     })
+}
+
+/// The submission's vertex layout as the interface check reads it (literals only).
+fn vertex_facts(exercise: &ExerciseSpec, submission: &Submission) -> VertexFacts {
+    let (files, _) = submission.read(exercise);
+    let rust: Vec<(String, String)> = files
+        .iter()
+        .filter(|f| f.relative.ends_with(".rs"))
+        .map(|f| {
+            (
+                f.display.clone(),
+                String::from_utf8_lossy(&f.bytes).into_owned(),
+            )
+        })
+        .collect();
+    VertexFacts::read(&crate::interface::RustSide::read(&rust))
 }
 
 /// The initial particle states of the simulation scenes, as the files the child reads.
@@ -165,6 +185,7 @@ fn scene_image(
     scene: &SceneSpec,
     run: &runner::RunOutcome,
     submission: &Submission,
+    facts: &VertexFacts,
 ) -> (SceneImage, std::collections::BTreeMap<String, Vec<u8>>) {
     let none = std::collections::BTreeMap::new;
     let check = plan::scene_image(scene);
@@ -204,7 +225,7 @@ fn scene_image(
                     .fail(format!("Your code panicked at {at}: {message}."))
                     .diagnose(Diagnosis::Panicked)
             };
-            check.diagnostics = gpu_diagnostics(gpu_errors);
+            check.diagnostics = gpu_diagnostics(gpu_errors, facts);
             (Err(Box::new(with_limit(check, run))), none())
         }
         SceneOutcome::Rendered {
@@ -218,7 +239,10 @@ fn scene_image(
             };
             if !gpu_errors.is_empty() {
                 return (
-                    Err(Box::new(with_limit(gpu_failure(check, gpu_errors), run))),
+                    Err(Box::new(with_limit(
+                        gpu_failure(check, gpu_errors, facts),
+                        run,
+                    ))),
                     named,
                 );
             }
@@ -235,8 +259,8 @@ fn scene_image(
 
 /// A scene during which wgpu reported errors: the causes in course language, once each,
 /// follow-on errors counted but not repeated.
-fn gpu_failure(check: CheckResult, gpu_errors: &[String]) -> CheckResult {
-    let shown = gpu_diagnostics(gpu_errors);
+fn gpu_failure(check: CheckResult, gpu_errors: &[String], facts: &VertexFacts) -> CheckResult {
+    let shown = gpu_diagnostics(gpu_errors, facts);
     let said = shown
         .first()
         .map(|d| d.message.trim_end_matches('.').to_string())
@@ -391,8 +415,8 @@ fn not_rendered(check: CheckResult, run: &runner::RunOutcome) -> CheckResult {
 
 /// wgpu's errors in course language (`gpu_errors/`), follow-on errors left out; wgpu's text
 /// stays under each diagnostic's `original`.
-fn gpu_diagnostics(errors: &[String]) -> Vec<Diagnostic> {
-    crate::gpu_errors::translate_all(errors, 4)
+fn gpu_diagnostics(errors: &[String], facts: &VertexFacts) -> Vec<Diagnostic> {
+    crate::gpu_errors::translate_all_with(errors, 4, facts)
         .into_iter()
         .map(|t| t.diagnostic)
         .collect()

@@ -5,7 +5,10 @@
 //! first ("In Device::create_render_pipeline, label = 'Triangle Pipeline'") and the most
 //! specific cause last. Each rule below recognises one cause by wgpu 24.0.5's wording (pinned
 //! in the workspace), pulls out the numbers and names in it, and says what the student wrote
-//! wrong and where to change it. wgpu's own text is kept under `original`.
+//! wrong and where to change it. wgpu's own text is kept under `original`. wgpu's words name
+//! counts but no sizes, so a rule that must tell a wrong draw count from a wrong stride also
+//! reads what the Rust's vertex layout says ([`VertexFacts`], from the interface check's
+//! reading); without it, the rule says both and asserts neither.
 //!
 //! `cases.rs` makes every one of these mistakes for real on lavapipe; the snapshot test pins
 //! what each becomes, so a wgpu upgrade that rewords a message fails a test instead of silently
@@ -17,6 +20,8 @@ mod rules;
 
 use crate::diagnostic::Diagnostic;
 use crate::report::Diagnosis;
+
+pub use crate::interface::VertexFacts;
 
 /// One wgpu error, taken apart.
 #[derive(Debug, Clone)]
@@ -88,10 +93,15 @@ pub struct Translated {
     pub diagnostic: Diagnostic,
 }
 
-/// Translates one wgpu error text.
+/// Translates one wgpu error text, knowing nothing of the Rust.
 pub fn translate(text: &str) -> Translated {
+    translate_with(text, &VertexFacts::default())
+}
+
+/// Translates one wgpu error text with what the Rust's vertex layout says.
+pub fn translate_with(text: &str, facts: &VertexFacts) -> Translated {
     let parsed = Parsed::new(text);
-    let (code, message, hints) = match rules::explain(&parsed) {
+    let (code, message, hints) = match rules::explain(&parsed, facts) {
         Some(found) => found,
         None => (
             Diagnosis::Untranslated,
@@ -121,6 +131,11 @@ pub(crate) fn where_(p: &Parsed) -> String {
 /// command buffer, an object an earlier call failed to make) are dropped when a real cause
 /// precedes them, and at most `limit` remain.
 pub fn translate_all(errors: &[String], limit: usize) -> Vec<Translated> {
+    translate_all_with(errors, limit, &VertexFacts::default())
+}
+
+/// [`translate_all`] with what the Rust's vertex layout says.
+pub fn translate_all_with(errors: &[String], limit: usize, facts: &VertexFacts) -> Vec<Translated> {
     // Once a `Device::create_*` call failed, its object is invalid, and every pass or command
     // that uses it fails too: a bind group that could not be made cannot be set, so the draw
     // then reports "no bind group at index 0", whose hint would blame a set_bind_group call
@@ -130,7 +145,7 @@ pub fn translate_all(errors: &[String], limit: usize) -> Vec<Translated> {
     let all: Vec<Translated> = errors
         .iter()
         .map(|e| {
-            let mut t = translate(e);
+            let mut t = translate_with(e, facts);
             let call = Parsed::new(e).call;
             let creates = call.starts_with("Device::create_");
             if made_invalid && !creates && !call.starts_with("Queue::write") {

@@ -1,7 +1,7 @@
 //! One rule per wgpu mistake of the course: recognise wgpu 24's wording, say it in the course's
 //! words, and hint at the Rust to change. Rules are tried in order; the first match wins.
 
-use super::{where_, Parsed};
+use super::{where_, Parsed, VertexFacts};
 use crate::report::Diagnosis;
 
 /// What a rule produces: code, message, hints.
@@ -66,7 +66,7 @@ fn object_label(line: &str, kind: &str) -> String {
 }
 
 /// Every rule, in order.
-pub fn explain(p: &Parsed) -> Option<Explained> {
+pub fn explain(p: &Parsed, facts: &VertexFacts) -> Option<Explained> {
     let cause = p.cause();
     if cause == "Command encoder is invalid"
         || (cause.starts_with("CommandBuffer with") && cause.ends_with("is invalid"))
@@ -174,10 +174,24 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
         let location = number_after(line, "location").unwrap_or(0);
         let end = number_after(line, "stride").unwrap_or(0);
         let limit = number_after(line, "limit").unwrap_or(0);
+        // wgpu says where the attribute ends, not whether its offset, its format or the stride
+        // is wrong: an offset of 16 for a colour at byte 12 ends past a right stride of 24.
+        // The message names what is known and blames none of the three.
+        let which = facts
+            .attributes
+            .iter()
+            .find(|(l, o, s)| u64::from(*l) == location && o + s == end)
+            .map(|(_, o, s)| {
+                format!("The attribute for `@location({location})` at offset {o} of {s} bytes")
+            })
+            .unwrap_or_else(|| format!("The vertex attribute for `@location({location})`"));
         return Some((
             Diagnosis::VertexStrideTooSmall,
-            format!("The vertex attribute for `@location({location})` ends at byte {end}, past the array_stride of {limit}: the stride is smaller than one vertex"),
-            vec!["array_stride is the size of one whole vertex: std::mem::size_of::<Vertex>() as u64 (24 bytes for a vec3 position and a vec3 colour).".into()],
+            format!("{which} ends at byte {end}, past the array_stride of {limit}: its offset or format is off, or the stride is too small"),
+            vec![
+                "An attribute's offset is the sum of the sizes of the fields before it in the Vertex struct (a [f32; 3] is 12 bytes), and its format is that field's type (Float32x3 for a [f32; 3]).".into(),
+                "array_stride is the size of one whole vertex: std::mem::size_of::<Vertex>() as u64.".into(),
+            ],
         ));
     }
     if let Some(line) = p.line("Incompatible color attachments") {
@@ -338,14 +352,7 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     if let Some(line) = p.line("extends beyond limit") {
         let vertex = number_after(line, "Vertex").unwrap_or(0);
         let limit = number_after(line, "limit").unwrap_or(0);
-        return Some((
-            Diagnosis::DrawBeyondVertexBuffer,
-            format!("The draw asks for {vertex} vertices, but the vertex buffer holds only {limit}"),
-            vec![
-                "Draw as many vertices as the vertex buffer holds: pass.draw(0..n, 0..1) with n the length of the vertex array written into it; with an index buffer, draw_indexed(0..number_of_indices, 0, 0..1).".into(),
-                "Check the array_stride too: a stride larger than the Vertex struct leaves fewer vertices in the buffer.".into(),
-            ],
-        ));
+        return Some(draw_beyond_vertex_buffer(vertex, limit, facts));
     }
     if p.mentions("COPY_BYTES_PER_ROW_ALIGNMENT") {
         return Some((
@@ -413,6 +420,69 @@ pub fn explain(p: &Parsed) -> Option<Explained> {
     None
 }
 
+/// "Vertex N extends beyond limit M": either the draw asks for more vertices than were written,
+/// or the stride is larger than one vertex, so that the bytes written hold fewer of them
+/// (a 24-byte stride over six 20-byte vertices reads five). wgpu's words cannot tell the two
+/// apart; the Rust's layout can: a `size_of::<T>()` stride is one whole vertex, so the draw
+/// count is the slip; a literal stride is the likelier one, and certain when it differs from
+/// the struct's size. Knowing nothing, both are said and neither is asserted.
+fn draw_beyond_vertex_buffer(vertex: u64, limit: u64, facts: &VertexFacts) -> Explained {
+    let asks =
+        format!("The draw asks for {vertex} vertices, but the vertex buffer holds only {limit}");
+    let how = "pass.draw(0..n, 0..1) with n the length of the vertex array written into the buffer; with an index buffer, draw_indexed(0..number_of_indices, 0, 0..1).";
+    let draw = format!("Draw as many vertices as the vertex buffer holds: {how}");
+    let code = Diagnosis::DrawBeyondVertexBuffer;
+    if facts.stride_is_size_of {
+        return (code, asks, vec![draw]);
+    }
+    let Some((stride, file, line)) = &facts.literal_stride else {
+        return (
+            code,
+            format!("{asks}: the draw count is larger than the vertices written, or the array_stride is larger than one vertex"),
+            vec![
+                format!("If the draw count is larger than the vertices written: {how}"),
+                "If the draw count is the vertex array's length, the array_stride is too large: it must be the size of one vertex, std::mem::size_of::<Vertex>() as u64.".into(),
+            ],
+        );
+    };
+    let fix = |name: &str| {
+        format!("write array_stride: std::mem::size_of::<{name}>() as u64 at {file}:{line}")
+    };
+    match &facts.vertex {
+        Some((name, size)) if size == stride => (
+            code,
+            format!("{asks} (the array_stride of {stride} is one `{name}`, as it should be)"),
+            vec![draw],
+        ),
+        Some((name, size)) => {
+            // `vertex` vertices of `size` bytes read with `stride` make this many: when it is
+            // wgpu's limit, the draw count is the vertex array's length and the stride is all.
+            let read = vertex * size / stride.max(&1);
+            let arithmetic = if read == limit {
+                format!(" ({vertex} vertices of {size} bytes read {stride} bytes at a time are {read}: what wgpu found)")
+            } else {
+                String::new()
+            };
+            (
+                code,
+                format!("{asks}: array_stride is {stride}, but a `{name}` is {size} bytes{arithmetic}"),
+                vec![
+                    format!("The stride is the size of one vertex: {}.", fix(name)),
+                    format!("Then, if the draw still asks for too many: {how}"),
+                ],
+            )
+        }
+        None => (
+            code,
+            format!("{asks}: the array_stride is written as {stride} ({file}:{line}); if a vertex is smaller, the buffer holds fewer vertices than were written"),
+            vec![
+                format!("Check the stride first: {}.", fix("Vertex")),
+                format!("If the stride is one vertex, the draw asks for too many: {how}"),
+            ],
+        ),
+    }
+}
+
 fn capitalise(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
@@ -468,6 +538,42 @@ mod tests {
         assert_eq!(
             object_label("of Buffer with '' label do", "Buffer"),
             "a buffer without a label"
+        );
+    }
+
+    /// The same wgpu text, blamed on the stride or the draw by what the Rust's layout says.
+    #[test]
+    fn a_draw_beyond_the_buffer_leads_with_the_stride_when_the_rust_s_stride_is_the_slip() {
+        let p = Parsed::new("Validation Error\n\nCaused by:\n  In RenderPass::end\n    In a draw command, kind: Draw\n    Vertex 6 extends beyond limit 5 imposed by the buffer in slot 0.\n");
+        let literal = |vertex| VertexFacts {
+            literal_stride: Some((24, "src/main.rs".into(), 24)),
+            vertex,
+            ..Default::default()
+        };
+        let (_, message, hints) = explain(&p, &literal(Some(("Vertex".into(), 20)))).unwrap();
+        assert!(
+            message.contains("array_stride is 24, but a `Vertex` is 20 bytes"),
+            "{message}"
+        );
+        assert!(hints[0].starts_with("The stride is the size of one vertex: write array_stride: std::mem::size_of::<Vertex>() as u64 at src/main.rs:24"), "{hints:?}");
+        // A literal stride of a size not known: still the stride first.
+        let (_, _, hints) = explain(&p, &literal(None)).unwrap();
+        assert!(hints[0].starts_with("Check the stride first"), "{hints:?}");
+        // The stride is one whole vertex: the draw count is the slip.
+        let (_, _, hints) = explain(&p, &literal(Some(("Vertex".into(), 24)))).unwrap();
+        assert!(hints[0].starts_with("Draw as many vertices"), "{hints:?}");
+        let size_of = VertexFacts {
+            stride_is_size_of: true,
+            ..Default::default()
+        };
+        let (_, _, hints) = explain(&p, &size_of).unwrap();
+        assert_eq!(hints.len(), 1);
+        // Knowing nothing: both, neither asserted.
+        let (_, message, hints) = explain(&p, &VertexFacts::default()).unwrap();
+        assert!(message.contains("or the array_stride is larger than one vertex"));
+        assert!(
+            hints[0].starts_with("If the draw count is larger"),
+            "{hints:?}"
         );
     }
 }
