@@ -367,13 +367,31 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
     checks
 }
 
-/// A scene that wgpu refused while an `interface:` check failed: one line naming that check,
-/// which already showed the mismatch at both places with file and line.
+/// A scene that failed while an `interface:` check failed: that check already showed the
+/// mismatch at both places with file and line, and is the likely cause. A scene wgpu refused
+/// says so in one line; any other failure (a colour attribute read as two floats draws a
+/// darker picture) keeps its figures but names the mismatch as the cause, and drops hints that
+/// would send the student to what the mismatch explains (the vertex colours, the draw).
 fn blamed_on_interface(mut check: CheckResult, interface: Option<&str>) -> CheckResult {
     let Some(title) = interface else {
         return check;
     };
+    if check.verdict != Verdict::Fail || check.name.scene().is_none() {
+        return check;
+    }
     if check.diagnosis != Some(Diagnosis::GpuValidationError) {
+        // Already pointing at an earlier scene that says it (`said_once`).
+        if check.message.contains(SAME_MISTAKE) {
+            return check;
+        }
+        // The cause leads: the figures after it describe what the mismatch drew.
+        check.message = format!(
+            "The mismatch under \"{title}\" above is the likely cause of this scene's failure: fix it first. {}",
+            check.message.trim_start()
+        );
+        check.hints = vec![format!(
+            "Make the shader and the Rust agree as \"{title}\" says, then check again: this scene's figures may then change."
+        )];
         return check;
     }
     let wgpu = check
