@@ -376,7 +376,13 @@ fn blamed_on_interface(mut check: CheckResult, interface: Option<&str>) -> Check
     let Some(title) = interface else {
         return check;
     };
-    if check.verdict != Verdict::Fail || check.name.scene().is_none() {
+    // A named output (Exercise 4's checkerboard bytes) is the Rust's own computation, which
+    // no layout mismatch changes: it is judged on its own.
+    let drawn = matches!(
+        check.name,
+        CheckId::Scene(_) | CheckId::Particles(_) | CheckId::Stage { .. }
+    );
+    if check.verdict != Verdict::Fail || !drawn {
         return check;
     }
     if check.diagnosis != Some(Diagnosis::GpuValidationError) {
