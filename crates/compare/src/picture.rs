@@ -28,6 +28,9 @@ pub struct PictureContext<'a> {
     /// For animated exercises: how fast the student's shape turns beside the reference's,
     /// measured over every scene (`turn.rs`), when it could be.
     pub turning: Option<super::turn::Turning>,
+    /// For the `sdf` diagnoses: how the student's edge band behaves across every fill scene
+    /// (`sdf::scaling`), which tells a fixed band from a band from fwidth with the wrong factor.
+    pub band_scaling: Option<super::sdf::Scaling>,
     /// The scene's target format, named where colours are quoted (they are the stored bytes).
     pub target: Option<headless::protocol::TargetFormat>,
     /// The student's Rust clears the target (no framework runner draws the background), so a
@@ -164,7 +167,9 @@ fn explain(
                  submit the encoder with gpu.queue.submit.",
             );
     }
-    if let Some((code, why, hint)) = super::sdf::diagnose(ctx.sdf, ctx.variant, actual, expected) {
+    if let Some((code, why, hint)) =
+        super::sdf::diagnose(ctx.sdf, ctx.variant, actual, expected, ctx.band_scaling)
+    {
         return check
             .fail(format!("{headline} {why}"))
             .diagnose(code)

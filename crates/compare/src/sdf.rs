@@ -1,6 +1,7 @@
 //! Exercise 7's measures and diagnoses: the glyph's coverage read back from the image, the
 //! anti-aliasing band's width in pixels, and the mistakes of section 17 (the edge inverted, a
-//! hard `step` edge, a band that does not follow the scale, the outline's thresholds swapped).
+//! hard `step` edge, a band that does not follow the scale, a band that does but with the wrong
+//! width, the outline's thresholds swapped).
 //!
 //! The target is Rgba8Unorm, so a pixel the glyph covers by `a` stores
 //! `background + a * (fill - background)`: coverage is that line solved for `a`. The band is
@@ -49,6 +50,89 @@ impl EdgeBands {
     }
 }
 
+/// Slope of the band's ratio to the reference's against the glyph's size (both logarithmic)
+/// above which the band grows with the glyph. A fixed range of distances is as many pixels as
+/// the glyph is large (slope 1: measured 0.94 over the course's scenes, 0.17 to 10 times the
+/// reference's from 24 to 1800 px); a band from fwidth keeps its width in pixels (slope 0:
+/// measured 0.03 with `fwidth(distance) * 2.0`, 0.1 with `fwidth(in.uv.x) * 0.75`).
+const GROWS_SLOPE: f64 = 0.5;
+
+/// Glyph sizes (largest over smallest) that the fill scenes must span for the slope to mean
+/// anything.
+const MIN_SIZE_SPAN: f64 = 2.0;
+
+/// How the student's band behaves across every fill scene of a submission, which one scene
+/// cannot tell: a fixed band of distances and a band from fwidth with the wrong factor can be
+/// equally wide at one size, and differ in how the width changes with the size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scaling {
+    /// No scene has a partly covered pixel: a `step`.
+    Hard,
+    /// The band's width in pixels grows with the glyph: a fixed range of distances.
+    Grows {
+        /// The band over the reference's at the smallest and at the largest glyph measured.
+        smallest: (f64, f64),
+        largest: (f64, f64),
+    },
+    /// The band's width in pixels is about the same at every size, as fwidth's is.
+    Steady {
+        /// The band's width over the reference's (geometric mean over the scenes measured).
+        factor: f64,
+        /// The narrowest and widest band measured, in pixels.
+        px: (f64, f64),
+        /// The smallest and largest glyph measured, in pixels across.
+        glyph: (f64, f64),
+    },
+}
+
+/// How the band behaves across the fill scenes' bands (`measure` of each); `None` where the
+/// scenes cannot tell (too few with a band, or all of about one size).
+pub fn scaling(bands: &[EdgeBands]) -> Option<Scaling> {
+    if bands.is_empty() {
+        return None;
+    }
+    if bands.iter().all(|b| b.actual < HARD_EDGE_PX) {
+        return Some(Scaling::Hard);
+    }
+    // Scenes whose band is too narrow to cover a pixel partly say nothing of its slope.
+    let shown: Vec<&EdgeBands> = bands.iter().filter(|b| b.actual >= HARD_EDGE_PX).collect();
+    let by_size = |a: &&&EdgeBands, b: &&&EdgeBands| a.glyph_px.total_cmp(&b.glyph_px);
+    let smallest = *shown.iter().min_by(by_size)?;
+    let largest = *shown.iter().max_by(by_size)?;
+    if largest.glyph_px < MIN_SIZE_SPAN * smallest.glyph_px {
+        return None;
+    }
+    // Least squares of ln(ratio) on ln(size).
+    let points: Vec<(f64, f64)> = shown
+        .iter()
+        .map(|b| (b.glyph_px.ln(), (b.actual / b.expected).ln()))
+        .collect();
+    let n = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let slope = sxy / sxx;
+    let ratio = |b: &EdgeBands| (b.actual / b.expected, b.glyph_px);
+    if slope > GROWS_SLOPE {
+        return Some(Scaling::Grows {
+            smallest: ratio(smallest),
+            largest: ratio(largest),
+        });
+    }
+    let px = shown.iter().map(|b| b.actual);
+    Some(Scaling::Steady {
+        factor: my.exp(),
+        px: (
+            px.clone().fold(f64::INFINITY, f64::min),
+            px.fold(0.0, f64::max),
+        ),
+        glyph: (smallest.glyph_px, largest.glyph_px),
+    })
+}
+
 /// How a scene shows the glyph, from its variant, where the exercise's course file switches
 /// the `sdf` diagnoses on (`applies`).
 fn placement(applies: bool, variant: Option<&str>) -> Option<Placement> {
@@ -76,12 +160,14 @@ pub fn measure(
 }
 
 /// The mistake that explains a failing scene of an exercise with the `sdf` diagnoses
-/// (`applies`), if one does.
+/// (`applies`), if one does; `scaling` is how the band behaves across every fill scene
+/// ([`scaling`]), where that is known.
 pub fn diagnose(
     applies: bool,
     variant: Option<&str>,
     actual: &RgbaImage,
     expected: &RgbaImage,
+    scaling: Option<Scaling>,
 ) -> Option<Diagnosis> {
     let placement = placement(applies, variant)?;
     if actual.dimensions() != expected.dimensions() {
@@ -115,7 +201,7 @@ pub fn diagnose(
                 expected: band_px(&e)?,
                 glyph_px: placement.size_px(expected.height()) as f64,
             };
-            band(&bands)
+            band(&bands, scaling)
         }
         Effect::Outline => outline(actual, expected),
     }
@@ -152,15 +238,64 @@ fn inverted(a: &[f64], e: &[f64]) -> Option<Diagnosis> {
     })
 }
 
-/// A band without partly covered pixels, or one that does not follow the glyph's size.
-fn band(bands: &EdgeBands) -> Option<Diagnosis> {
+/// A band without partly covered pixels, one that does not follow the glyph's size, or one
+/// that does with the wrong width: which, from how the band behaves across the scenes
+/// (`scaling`), since one scene cannot tell a fixed band from a band from fwidth with the
+/// wrong factor.
+fn band(bands: &EdgeBands, scaling: Option<Scaling>) -> Option<Diagnosis> {
     let EdgeBands {
         actual,
         expected,
         glyph_px,
     } = *bands;
-    if actual < HARD_EDGE_PX && expected >= 5.0 * HARD_EDGE_PX {
-        return Some((
+    let yours = format!(
+        "Your edge is {actual:.1} px wide at {glyph_px:.0} px across, the reference's \
+         {expected:.1} px."
+    );
+    let hard = actual < HARD_EDGE_PX && expected >= 5.0 * HARD_EDGE_PX;
+    match scaling {
+        // A band from fwidth a fraction of the reference's leaves no pixel partly covered on
+        // a large glyph too (measured: `fwidth(in.uv.x) * 0.75` on the large and huge
+        // scenes), where other sizes show it: that is no `step`.
+        Some(Scaling::Steady { factor, px, glyph })
+            if (hard && factor < 1.0) || (!hard && !bands.holds()) =>
+        {
+            let times = if factor >= 1.0 {
+                format!("{factor:.1} times")
+            } else {
+                format!("only {:.0}% of", factor * 100.0)
+            };
+            let steady = format!(
+                "measured in pixels, as it should be (its width stays between {:.1} and {:.1} px \
+                 from {:.0} to {:.0} px across), but {times} the reference's width",
+                px.0, px.1, glyph.0, glyph.1
+            );
+            let why = if hard {
+                format!(
+                    "No pixel along the edge is partly covered at {glyph_px:.0} px across (the \
+                     reference's band is {expected:.1} px wide), yet the edge is no `step`: \
+                     your band is {steady}, too narrow here to cover a pixel partly."
+                )
+            } else if factor > 1.0 {
+                format!("{yours} Your band is {steady}, so the edge looks blurred.")
+            } else {
+                format!("{yours} Your band is {steady}, so the edge is almost hard and aliases.")
+            };
+            let hint = if factor > 1.0 {
+                format!(
+                    "Keep aa_width from fwidth(distance), and make it {factor:.1} times smaller: \
+                     divide the factor that multiplies fwidth by {factor:.1}."
+                )
+            } else {
+                format!(
+                    "Make aa_width about {:.0} times larger: check that fwidth takes the distance \
+                     (not the UV or another coordinate) and the factor that multiplies it.",
+                    1.0 / factor
+                )
+            };
+            Some((Code::BandFactor, why, hint))
+        }
+        _ if hard => Some((
             Code::HardEdge,
             format!(
                 "The edge is hard: no pixel along it is partly covered (the reference's band is \
@@ -171,27 +306,43 @@ fn band(bands: &EdgeBands) -> Option<Diagnosis> {
              distance) with aa_width = fwidth(distance) * 0.75, which keeps it about 1.5 px \
              wide at any size."
                 .to_string(),
-        ));
+        )),
+        _ if bands.holds() => None,
+        Some(Scaling::Grows { smallest, largest }) => {
+            let how = if actual > expected {
+                "so large text looks blurred"
+            } else {
+                "so small text aliases, as with no band at all"
+            };
+            Some((
+                Code::FixedBand,
+                format!(
+                    "{yours} Its width in pixels grows with the glyph: {:.1} times the \
+                     reference's at {:.0} px across, {:.1} times at {:.0} px, {how}. A fixed \
+                     range of distances does that: the band must be measured in pixels, not in \
+                     distance.",
+                    smallest.0, smallest.1, largest.0, largest.1
+                ),
+                "Scale the band with fwidth: aa_width = fwidth(distance) * 0.75 and \
+                 smoothstep(0.5 - aa_width, 0.5 + aa_width, distance), instead of a fixed range \
+                 of distances, so it stays about 1.5 px wide from 24 to 1800 px."
+                    .to_string(),
+            ))
+        }
+        // One scene, or scenes of about one size: how the band scales is not known, so
+        // the feedback says what was measured and what a right band does, no cause.
+        _ => Some((
+            Code::BandWidth,
+            format!(
+                "{yours} The band must stay about {expected:.1} px wide at any size, which \
+                 a band from fwidth(distance) does."
+            ),
+            "Make the band from fwidth: smoothstep(0.5 - aa_width, 0.5 + aa_width, distance) \
+             with aa_width = fwidth(distance) times a factor, chosen so that the edge is about \
+             as wide as the reference's."
+                .to_string(),
+        )),
     }
-    if bands.holds() {
-        return None;
-    }
-    let how = if actual > expected {
-        "a fixed band of distances grows with the glyph on screen, so large text looks blurred"
-    } else {
-        "a band narrower than a pixel leaves the edge aliased, as with no band at all"
-    };
-    Some((
-        Code::FixedBand,
-        format!(
-            "Your edge is {actual:.1} px wide at {glyph_px:.0} px across, the reference's \
-             {expected:.1} px: {how}. The band must be measured in pixels, not in distance."
-        ),
-        "Scale the band with fwidth: aa_width = fwidth(distance) * 0.75 and \
-         smoothstep(0.5 - aa_width, 0.5 + aa_width, distance), instead of the fixed (0.45, 0.55), \
-         so it stays about 1.5 px wide from 24 to 1800 px."
-            .to_string(),
-    ))
 }
 
 /// The outline scene: an outline missing because the thresholds are swapped, or its colours
@@ -358,8 +509,46 @@ mod tests {
         })
     }
 
-    fn code(actual: &RgbaImage, expected: &RgbaImage) -> Option<Code> {
-        diagnose(true, Some("effect=fill scale=0.75"), actual, expected).map(|d| d.0)
+    fn code(actual: &RgbaImage, expected: &RgbaImage, scaling: Option<Scaling>) -> Option<Code> {
+        diagnose(
+            true,
+            Some("effect=fill scale=0.75"),
+            actual,
+            expected,
+            scaling,
+        )
+        .map(|d| d.0)
+    }
+
+    /// Bands as the course's scenes measured them: `(glyph px, band px, reference px)`.
+    fn bands(measured: &[(f64, f64, f64)]) -> Vec<EdgeBands> {
+        measured
+            .iter()
+            .map(|&(glyph_px, actual, expected)| EdgeBands {
+                actual,
+                expected,
+                glyph_px,
+            })
+            .collect()
+    }
+
+    /// The solution's bands on tiny, small, large, huge and rotated.
+    const REFERENCE: [(f64, f64); 5] = [
+        (24.0, 1.23),
+        (96.0, 1.41),
+        (384.0, 1.42),
+        (1800.0, 1.60),
+        (192.0, 1.44),
+    ];
+
+    /// The reference's scenes with the student's band at each.
+    fn with(student: [f64; 5]) -> Vec<EdgeBands> {
+        let rows: Vec<(f64, f64, f64)> = REFERENCE
+            .iter()
+            .zip(student)
+            .map(|(&(g, e), a)| (g, a, e))
+            .collect();
+        bands(&rows)
     }
 
     #[test]
@@ -375,29 +564,115 @@ mod tests {
     }
 
     #[test]
-    fn each_mistake_gets_its_code() {
-        let reference = disc(1.5, false);
-        assert_eq!(code(&disc(0.0, false), &reference), Some(Code::HardEdge));
-        assert_eq!(code(&disc(6.0, false), &reference), Some(Code::FixedBand));
-        assert_eq!(code(&disc(0.5, false), &reference), Some(Code::FixedBand));
-        assert_eq!(code(&disc(1.5, true), &reference), Some(Code::EdgeInverted));
-        assert_eq!(code(&disc(1.2, false), &reference), None);
-        let background = RgbaImage::from_pixel(64, 64, Rgba([26, 26, 38, 255]));
-        assert_eq!(code(&background, &reference), Some(Code::NothingDrawn));
+    fn a_fixed_band_grows_and_a_wrong_factor_is_steady() {
+        // Measured: smoothstep(0.45, 0.55, distance), fwidth(distance) * 2.0 and
+        // fwidth(in.uv.x) * 0.75 (no pixel partly covered on large and huge).
+        let fixed = scaling(&with([0.21, 1.03, 3.96, 15.99, 1.86])).unwrap();
+        assert!(matches!(fixed, Scaling::Grows { .. }), "{fixed:?}");
+        let wide = scaling(&with([2.49, 3.82, 3.89, 4.14, 3.87])).unwrap();
+        let Scaling::Steady { factor, px, glyph } = wide else {
+            panic!("{wide:?}")
+        };
+        assert!((factor - 2.54).abs() < 0.01, "{factor}");
+        assert_eq!((px, glyph), ((2.49, 4.14), (24.0, 1800.0)));
+        let uv = scaling(&with([0.106, 0.172, 0.0, 0.0, 0.158])).unwrap();
+        let Scaling::Steady { factor, glyph, .. } = uv else {
+            panic!("{uv:?}")
+        };
+        assert!((factor - 0.105).abs() < 0.01, "{factor}");
+        assert_eq!(glyph, (24.0, 192.0));
+        assert_eq!(scaling(&with([0.0; 5])), Some(Scaling::Hard));
+        // One size, or sizes too alike, cannot tell.
+        assert_eq!(scaling(&bands(&[(96.0, 3.8, 1.4)])), None);
+        assert_eq!(
+            scaling(&bands(&[(96.0, 3.8, 1.4), (150.0, 3.8, 1.4)])),
+            None
+        );
     }
 
     #[test]
-    fn the_message_names_the_width_and_the_size() {
-        let (_, why, hint) = diagnose(
-            true,
-            Some("scale=7.03125"),
-            &disc(14.0, false),
-            &disc(1.5, false),
-        )
-        .unwrap();
+    fn each_mistake_gets_its_code() {
+        let reference = disc(1.5, false);
+        let grows = scaling(&with([0.21, 1.03, 3.96, 15.99, 1.86]));
+        let narrow = scaling(&with([0.106, 0.172, 0.0, 0.0, 0.158]));
+        let wide = scaling(&with([2.49, 3.82, 3.89, 4.14, 3.87]));
+        assert_eq!(
+            code(&disc(0.0, false), &reference, None),
+            Some(Code::HardEdge)
+        );
+        let hard = scaling(&with([0.0; 5]));
+        assert_eq!(
+            code(&disc(0.0, false), &reference, hard),
+            Some(Code::HardEdge)
+        );
+        // No pixel partly covered, where other sizes show a narrow band from the pixels.
+        assert_eq!(
+            code(&disc(0.0, false), &reference, narrow),
+            Some(Code::BandFactor)
+        );
+        assert_eq!(
+            code(&disc(6.0, false), &reference, grows),
+            Some(Code::FixedBand)
+        );
+        assert_eq!(
+            code(&disc(0.5, false), &reference, grows),
+            Some(Code::FixedBand)
+        );
+        assert_eq!(
+            code(&disc(6.0, false), &reference, wide),
+            Some(Code::BandFactor)
+        );
+        assert_eq!(
+            code(&disc(0.5, false), &reference, narrow),
+            Some(Code::BandFactor)
+        );
+        assert_eq!(
+            code(&disc(6.0, false), &reference, None),
+            Some(Code::BandWidth)
+        );
+        assert_eq!(
+            code(&disc(1.5, true), &reference, wide),
+            Some(Code::EdgeInverted)
+        );
+        assert_eq!(code(&disc(1.2, false), &reference, wide), None);
+        let background = RgbaImage::from_pixel(64, 64, Rgba([26, 26, 38, 255]));
+        assert_eq!(
+            code(&background, &reference, None),
+            Some(Code::NothingDrawn)
+        );
+    }
+
+    #[test]
+    fn the_message_names_the_width_the_size_and_how_it_scales() {
+        let diagnosis = |scaling| {
+            diagnose(
+                true,
+                Some("scale=7.03125"),
+                &disc(14.0, false),
+                &disc(1.5, false),
+                scaling,
+            )
+            .unwrap()
+        };
+        let (_, why, hint) = diagnosis(scaling(&with([0.21, 1.03, 3.96, 15.99, 1.86])));
         assert!(why.contains("px wide at 450 px across"), "{why}");
         assert!(why.contains("grows with the glyph"), "{why}");
+        assert!(
+            why.contains("0.2 times the reference's at 24 px across"),
+            "{why}"
+        );
         assert!(hint.contains("fwidth"), "{hint}");
+        // A fixed smoothstep's thresholds are named only from the source (`sdf_clues`).
+        assert!(!hint.contains("0.45"), "{hint}");
+        let (_, why, hint) = diagnosis(scaling(&with([2.49, 3.82, 3.89, 4.14, 3.87])));
+        assert!(why.contains("measured in pixels"), "{why}");
+        assert!(why.contains("2.5 times the reference's width"), "{why}");
+        assert!(!why.contains("grows"), "{why}");
+        assert!(
+            hint.contains("divide the factor that multiplies fwidth by 2.5"),
+            "{hint}"
+        );
+        assert!(!hint.contains("0.45"), "{hint}");
     }
 
     #[test]
@@ -405,6 +680,6 @@ mod tests {
         let (a, e) = (disc(6.0, false), disc(1.5, false));
         assert!(measure(false, None, &a, &e).is_none());
         assert!(measure(true, Some("effect=outline"), &a, &e).is_none());
-        assert!(diagnose(false, None, &a, &e).is_none());
+        assert!(diagnose(false, None, &a, &e, None).is_none());
     }
 }

@@ -125,7 +125,10 @@ diagnoses! {
     // A signed distance field glyph (ex7).
     EdgeInverted = "edge_inverted", SCENE, "inside and outside of the glyph are swapped: the glyph is a hole in a filled square";
     HardEdge = "hard_edge", SCENE, "the glyph's edge is a hard step, without the smooth band";
-    FixedBand = "fixed_band", SCENE, "the edge band has a fixed width instead of one from fwidth";
+    FixedBand = "fixed_band", SCENE, "the edge band is a fixed range of distances instead of one from fwidth: its width in pixels grows with the glyph";
+    BandFactor = "band_factor", SCENE, "the edge band follows the pixels, as one from fwidth does, but is several times wider or narrower than the reference's";
+    BandWidth = "band_width", SCENE, "the edge band is wider or narrower than the reference's, at scenes too few or too alike in size to tell how it scales";
+    FwidthNotDistance = "fwidth_not_distance", SCENE, "the band's fwidth takes something other than the distance (the UV), so its width is far from the reference's";
     OutlineColoursSwapped = "outline_colours_swapped", SCENE, "the glyph's inside shows the outline colour: the mix's colours are the wrong way round";
     OutlineSwapped = "outline_swapped", SCENE, "there is no outline: the thresholds of the outline's mix are swapped";
     // Particles drawn (ex5).

@@ -196,6 +196,23 @@ pub fn grade_scenes(
             crate::compare::turn::measure(&same)
         })
         .flatten();
+    // Exercise 7: how the student's edge band changes with the glyph's size, from every fill
+    // scene (compare/sdf.rs); one scene cannot tell a fixed band from a wrong factor on fwidth.
+    let sdf = exercise.diagnoses(DiagnosisFamily::Sdf);
+    let band_scaling = sdf
+        .then(|| {
+            let bands: Vec<_> = scenes
+                .iter()
+                .zip(images)
+                .zip(expected)
+                .filter_map(|((s, i), e)| {
+                    let image = &i.as_ref().ok()?.image;
+                    crate::compare::sdf::measure(true, s.variant.as_deref(), image, e)
+                })
+                .collect();
+            crate::compare::sdf::scaling(&bands)
+        })
+        .flatten();
     let mut checks = Vec::new();
     // wgpu errors already said, by their course-language messages, with the scene that first
     // showed them: a mistake that spoils every scene is explained once.
@@ -261,7 +278,8 @@ pub fn grade_scenes(
                 };
                 let ctx = picture::PictureContext {
                     texture: exercise.diagnoses(DiagnosisFamily::Texture),
-                    sdf: exercise.diagnoses(DiagnosisFamily::Sdf),
+                    sdf,
+                    band_scaling,
                     min_ssim: scene.pass_mark(),
                     variant: scene.variant.as_deref(),
                     animated: exercise.animated,
