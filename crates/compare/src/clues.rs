@@ -56,6 +56,8 @@ pub fn refine(checks: &mut [CheckResult], files: &[SourceFile]) {
             check.hints = vec![hint.clone()];
         }
     }
+    // Exercise 7's edge band: what fs_fill's fwidth takes, its factor, a fixed smoothstep.
+    crate::sdf_clues::refine(checks, files);
     let rust = || files.iter().filter(|f| f.relative.ends_with(".rs"));
     let written_late = rust_line(files, "write_buffer")
         .zip(rust_line(files, ".submit("))

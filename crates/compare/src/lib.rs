@@ -14,6 +14,7 @@ pub mod points;
 pub mod post;
 pub mod score;
 pub mod sdf;
+pub mod sdf_clues;
 pub mod texture;
 pub mod tone;
 pub mod turn;
