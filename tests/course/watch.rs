@@ -182,14 +182,9 @@ fn watch_once_regrades_an_exercise_changed_since_it_passed() {
     );
 }
 
-#[test]
-fn list_shows_an_exercise_changed_since_it_passed_as_changed() {
-    // A scratch workspace: `list` reads only the course (compiled in), exercises/ and the
-    // progress file under target/kata/.
-    let workspace = scratch("list");
-    let exercises = workspace.join("exercises");
-    std::fs::create_dir_all(&exercises).unwrap();
-    let hashes = every_solution(&exercises);
+/// Writes `workspace`'s progress file as `check` would after each exercise passed with the
+/// files whose content hashes `hashes` gives.
+fn record_passes(workspace: &Path, hashes: &[(String, String)]) {
     let progress: std::collections::BTreeMap<_, _> = hashes
         .iter()
         .map(|(id, hash)| {
@@ -206,6 +201,16 @@ fn list_shows_an_exercise_changed_since_it_passed_as_changed() {
         serde_json::to_vec(&serde_json::json!({ "exercises": progress })).unwrap(),
     )
     .unwrap();
+}
+
+#[test]
+fn list_shows_an_exercise_changed_since_it_passed_as_changed() {
+    // A scratch workspace: `list` reads only the course (compiled in), exercises/ and the
+    // progress file under target/kata/.
+    let workspace = scratch("list");
+    let exercises = workspace.join("exercises");
+    std::fs::create_dir_all(&exercises).unwrap();
+    record_passes(&workspace, &every_solution(&exercises));
     let env = [("KATA_WORKSPACE", workspace.to_str().unwrap())];
     let line = |out: &str, id: &str| {
         out.lines()
@@ -308,22 +313,7 @@ fn watch_counts_the_passes_that_check_recorded() {
     let exercises = workspace.join("exercises");
     std::fs::create_dir_all(&exercises).unwrap();
     std::os::unix::fs::symlink(root().join("reference"), workspace.join("reference")).unwrap();
-    let progress: std::collections::BTreeMap<_, _> = every_solution(&exercises)
-        .into_iter()
-        .map(|(id, hash)| {
-            let status = serde_json::json!({
-                "passed": true, "score": 10.0, "max_score": 10.0, "content": hash,
-            });
-            (id, status)
-        })
-        .collect();
-    let kata = workspace.join("target/kata");
-    std::fs::create_dir_all(&kata).unwrap();
-    std::fs::write(
-        kata.join("progress.json"),
-        serde_json::to_vec(&serde_json::json!({ "exercises": progress })).unwrap(),
-    )
-    .unwrap();
+    record_passes(&workspace, &every_solution(&exercises));
     let state = workspace.join("state.json");
     std::fs::write(&state, r#"{"version": 1, "current": "ex1"}"#).unwrap();
     let env = [

@@ -342,11 +342,23 @@ pub fn grade_scenes(
 
 pub use crate::report::SAME_MISTAKE;
 
+/// An image check's message as its headline ("Differs from ...: similarity X, needs Y (...).")
+/// and the explanation after it; no explanation for other messages.
+fn split_headline(message: &str) -> (&str, Option<&str>) {
+    match message.find(". ") {
+        Some(end) if message.starts_with("Differs from") => {
+            (&message[..=end], Some(message[end + 2..].trim()))
+        }
+        _ => (message, None),
+    }
+}
+
 /// One cause, said once: a failed check with the same kind, diagnosis and hints as an earlier
 /// one (ex5's wrong bounce axis fails every particle scene alike) keeps its own figures but
 /// points at the first for the explanation, instead of repeating it.
 fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
-    let mut first: Vec<(&'static str, Diagnosis, Vec<String>, String)> = Vec::new();
+    // (kind, code, hints, scene, the explanation after the headline) of each first failure.
+    let mut first: Vec<(&'static str, Diagnosis, Vec<String>, String, String)> = Vec::new();
     for check in &mut checks {
         let (Verdict::Fail, Some(code)) = (check.verdict, check.diagnosis.clone()) else {
             continue;
@@ -361,19 +373,21 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
         let same_hints = |h: &Vec<String>| kind == "particles" || *h == check.hints;
         match first
             .iter()
-            .find(|(k, d, h, _)| *k == kind && *d == code && same_hints(h))
+            .find(|(k, d, h, _, _)| *k == kind && *d == code && same_hints(h))
         {
-            Some((_, _, _, at)) => {
+            Some((_, _, _, at, explained)) => {
                 // The figures stay; the cause and the hints are above. A particle check's first
                 // sentence holds its figures and the rest the first bad particle, which says
-                // nothing new; an image check's first sentence ("Differs from the reference:
-                // similarity 0.86, needs 0.99 (...).") holds its scene's own figures, and the
-                // rest is the explanation above said again (student trial: three scenes of one
-                // mistake printed it three times). Other messages are their scene's alone.
-                let headline = check.message.starts_with("Differs from");
+                // nothing new. An image check's first sentence ("Differs from the reference:
+                // similarity 0.86, needs 0.99 (...).") holds its scene's own figures; the rest
+                // is dropped only where it is the explanation above word for word (student
+                // trial: ex4's sRGB explanation printed three times), and kept where it measures
+                // this scene (ex7's band at 1800 px across, a size where no pixel is partly
+                // covered). Other messages are their scene's alone.
+                let (head, rest) = split_headline(&check.message);
                 let figures = match (kind, check.message.find(". ")) {
                     ("particles", Some(end)) => check.message[..=end].to_string(),
-                    (_, Some(end)) if headline => check.message[..=end].to_string(),
+                    _ if rest.is_some() && rest == Some(explained.as_str()) => head.to_string(),
                     _ => check.message.clone(),
                 };
                 // The code is for machines (it stays in `diagnosis`); the student reads the
@@ -384,7 +398,10 @@ fn said_once(mut checks: Vec<CheckResult>) -> Vec<CheckResult> {
                 );
                 check.hints.clear();
             }
-            None => first.push((kind, code, check.hints.clone(), scene)),
+            None => {
+                let explained = split_headline(&check.message).1.unwrap_or("").to_string();
+                first.push((kind, code, check.hints.clone(), scene, explained))
+            }
         }
     }
     checks
@@ -731,5 +748,23 @@ mod tests {
         );
         assert!(checks[1].hints.is_empty());
         assert_eq!(checks[1].diagnosis, Some(Diagnosis::SrgbEncodedTwice));
+    }
+
+    #[test]
+    fn a_later_scene_that_measures_something_of_its_own_keeps_it() {
+        let mut huge = image_check("huge");
+        huge.message = "Differs from the reference: similarity 0.85, needs 0.99 (SSIM, huge). \
+                        The edge is 16 px wide at 1800 px across."
+            .into();
+        let checks = said_once(vec![image_check("quad"), huge]);
+        assert!(
+            checks[1].message.contains("16 px wide at 1800 px across")
+                && checks[1]
+                    .message
+                    .ends_with("The same mistake as scene quad: see its explanation above."),
+            "{}",
+            checks[1].message
+        );
+        assert!(checks[1].hints.is_empty());
     }
 }

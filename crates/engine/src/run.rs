@@ -126,17 +126,7 @@ pub fn run_scenes(
 /// The submission's vertex layout as the interface check reads it (literals only).
 fn vertex_facts(exercise: &ExerciseSpec, submission: &Submission) -> VertexFacts {
     let (files, _) = submission.read(exercise);
-    let rust: Vec<(String, String)> = files
-        .iter()
-        .filter(|f| f.relative.ends_with(".rs"))
-        .map(|f| {
-            (
-                f.display.clone(),
-                String::from_utf8_lossy(&f.bytes).into_owned(),
-            )
-        })
-        .collect();
-    VertexFacts::read(&crate::interface::RustSide::read(&rust))
+    VertexFacts::read(&crate::interface::RustSide::of_submission(&files))
 }
 
 /// The initial particle states of the simulation scenes, as the files the child reads.

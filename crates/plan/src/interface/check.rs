@@ -17,17 +17,7 @@ pub fn grade_check(
     info: &naga::valid::ModuleInfo,
     files: &[SourceFile],
 ) -> CheckResult {
-    let rust_files: Vec<(String, String)> = files
-        .iter()
-        .filter(|f| f.relative.ends_with(".rs"))
-        .map(|f| {
-            (
-                f.display.clone(),
-                String::from_utf8_lossy(&f.bytes).into_owned(),
-            )
-        })
-        .collect();
-    let rust = RustSide::read(&rust_files);
+    let rust = RustSide::of_submission(files);
     let vertex_of = |s: &ShaderSpec| {
         s.entry_points
             .iter()

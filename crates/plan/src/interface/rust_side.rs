@@ -78,6 +78,22 @@ impl RustSide {
     pub fn read(files: &[(String, String)]) -> RustSide {
         read(files)
     }
+
+    /// [`RustSide::read`] of a submission's `.rs` files: what the interface check and the
+    /// engine's wgpu-error rules both read.
+    pub fn of_submission(files: &[crate::submission::SourceFile]) -> RustSide {
+        let rust: Vec<(String, String)> = files
+            .iter()
+            .filter(|f| f.relative.ends_with(".rs"))
+            .map(|f| {
+                (
+                    f.display.clone(),
+                    String::from_utf8_lossy(&f.bytes).into_owned(),
+                )
+            })
+            .collect();
+        read(&rust)
+    }
 }
 
 /// Reads every Rust file given as `(display path, text)`; files that do not parse are skipped
