@@ -114,6 +114,7 @@ pub fn check_keeping(
 
     let mut adapter = None;
     let mut kept = None;
+    let mut grader_failed = None;
     if let Ok(executable) = &executable {
         // Exercise 5's CPU reference, computed while the child runs (`simulation.rs`).
         let mut speculation = crate::simulation::Speculation::start(&scenes);
@@ -122,13 +123,17 @@ pub fn check_keeping(
         timings.run_ms = rendered.duration.as_millis() as u64;
         adapter = rendered.adapter.clone();
         let out_dir = workspace.kata().join("out").join(executable.label());
-        let mut scene_checks = grade_scenes(
-            workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
-        )?;
-        // Nothing drawn: the source tells a culled triangle from one at w = 0.
-        // (After the exercise's own hints, which `grade_scenes` applied: evidence from the
-        // source is more specific than any hint written in advance.)
-        crate::compare::clues::refine(&mut scene_checks, &files);
+        let (scene_checks, failed) = comparing(|| {
+            let mut scene_checks = grade_scenes(
+                workspace, references, exercise, &scenes, &rendered, &expected, &out_dir,
+            )?;
+            // Nothing drawn: the source tells a culled triangle from one at w = 0.
+            // (After the exercise's own hints, which `grade_scenes` applied: evidence from the
+            // source is more specific than any hint written in advance.)
+            crate::compare::clues::refine(&mut scene_checks, &files);
+            Ok(scene_checks)
+        })?;
+        grader_failed = failed;
         // A wgpu error that an interface mismatch reported above predicts is not explained
         // again in every scene.
         let interface = checks
@@ -148,7 +153,10 @@ pub fn check_keeping(
     }
     // A check no stage filled is not run, for the reason of the stage that stopped the run.
     let stopped = executable.as_ref().err();
-    let checks = plan.assemble(checks, |stage| crate::engine::not_run(stopped, stage))?;
+    let checks = plan.assemble(checks, |stage| match (&grader_failed, stage) {
+        (Some(why), plan::Stage::Scenes) => why.clone(),
+        _ => crate::engine::not_run(stopped, stage),
+    })?;
     timings.total_ms = started.elapsed().as_millis() as u64;
     let mut report = GradeReport::new(
         &exercise.id,
@@ -341,6 +349,34 @@ pub fn grade_scenes(
 }
 
 pub use crate::report::SAME_MISTAKE;
+
+/// Runs the comparisons, catching a panic in them: a comparator's bug must not take the
+/// report with it (in `check --all`, every exercise's report). The scene checks are then "not
+/// graded" with the reason, which says whose bug it is; the files, shader and build checks
+/// keep their verdicts. (Found while writing `mirror_repeated`: an index underflow ended the
+/// whole run with "the harness crashed".)
+fn comparing(
+    compare: impl FnOnce() -> anyhow::Result<Vec<CheckResult>>,
+) -> anyhow::Result<(Vec<CheckResult>, Option<String>)> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(compare)) {
+        Ok(checks) => Ok((checks?, None)),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Ok((
+                Vec::new(),
+                Some(format!(
+                    "Not graded: the grader failed while comparing the scenes ({what}). This is a \
+                     bug in the grader, not in your submission: please report it with the \
+                     command you ran."
+                )),
+            ))
+        }
+    }
+}
 
 /// An image check's message as its headline ("Differs from ...: similarity X, needs Y (...).")
 /// and the explanation after it; no explanation for other messages.
@@ -748,6 +784,20 @@ mod tests {
         );
         assert!(checks[1].hints.is_empty());
         assert_eq!(checks[1].diagnosis, Some(Diagnosis::SrgbEncodedTwice));
+    }
+
+    #[test]
+    fn a_comparator_that_panics_leaves_its_checks_not_graded_and_says_whose_bug_it_is() {
+        let (checks, why) = comparing(|| panic!("index out of bounds")).unwrap();
+        assert!(checks.is_empty());
+        let why = why.unwrap();
+        assert!(why.contains("(index out of bounds)"), "{why}");
+        assert!(
+            why.contains("a bug in the grader, not in your submission"),
+            "{why}"
+        );
+        let (checks, why) = comparing(|| Ok(vec![image_check("quad")])).unwrap();
+        assert_eq!((checks.len(), why), (1, None));
     }
 
     #[test]
