@@ -328,11 +328,7 @@ fn main() -> ExitCode {
     match std::panic::catch_unwind(run) {
         Ok(code) => code,
         Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
+            let what = harness::grade::panic_text(payload.as_ref());
             commands::harness_failure(
                 &anyhow::anyhow!(
                     "the harness crashed ({what}); this is a bug in the grader, not in the \

@@ -361,11 +361,7 @@ fn comparing(
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(compare)) {
         Ok(checks) => Ok((checks?, None)),
         Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
+            let what = panic_text(payload.as_ref());
             Ok((
                 Vec::new(),
                 Some(format!(
@@ -376,6 +372,15 @@ fn comparing(
             ))
         }
     }
+}
+
+/// A caught panic's message (`panic!` gives a `&str` or a `String`; anything else is empty).
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_default()
 }
 
 /// An image check's message as its headline ("Differs from ...: similarity X, needs Y (...).")
