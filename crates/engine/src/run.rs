@@ -107,8 +107,20 @@ pub fn run_scenes(
         adapter = response.adapter.clone();
     }
     // What the Rust's vertex layout says, so that a wgpu error naming counts (a draw beyond
-    // the vertex buffer) can tell a wrong stride from a wrong draw (`gpu_errors`).
-    let facts = vertex_facts(exercise, submission);
+    // the vertex buffer) can tell a wrong stride from a wrong draw (`gpu_errors`). Read only
+    // when wgpu reported an error: a clean run (bench and tradeoff run one build many times)
+    // parses no Rust.
+    let any_gpu_error =
+        run.response.iter().flat_map(|r| &r.scenes).any(|s| {
+            let (SceneOutcome::Rendered { gpu_errors, .. }
+            | SceneOutcome::Panicked { gpu_errors, .. }) = &s.outcome;
+            !gpu_errors.is_empty()
+        });
+    let facts = if any_gpu_error {
+        vertex_facts(exercise, submission)
+    } else {
+        VertexFacts::default()
+    };
     let (images, partial_outputs) = scenes
         .iter()
         .map(|scene| scene_image(scene, &run, submission, &facts))
